@@ -1,0 +1,445 @@
+//! The engine: one time step of the seed's SPH scheme.
+//!
+//! Data flow of a step n (time t_n, previous step Δt_{n−1}):
+//!
+//! 1. `evaluate`:
+//!    a. leapfrog predictor q_n = q_{n−1/2} + (Δt_{n−1}/2) Dq_{n−1} for ρ, v, u;
+//!    b. smoothing length h = η (coordinate volume)^(1/D) from the predicted density;
+//!    c. burn fraction (detonation model), EOS → p = F·p_EOS(ρ, u), c;
+//!    d. health checks (finite, positive, inside the domain);
+//!    e. interaction set = real particles + symmetry ghosts; neighbour search;
+//!    f. pair loop: Dρ, Dv, Du and each particle's CFL limit; Δt_n = min.
+//! 2. `advance(Δt_n)`: kick q_{n+1/2} = q_{n−1/2} + ((Δt_{n−1} + Δt_n)/2) Dq_n, drift
+//!    x_{n+1} = x_n + Δt_n v_{n+1/2}. With Δt_{−1} = 0 the first kick is the half kick
+//!    q_{1/2} = q_0 + (Δt_0/2) Dq_0 of the seed's start-up.
+//!
+//! Every loop over particles is a rayon parallel loop in which particle i writes only
+//! its own results and sums over its neighbours in a fixed order, so results are
+//! bitwise identical for any number of threads. No allocation happens inside a step once
+//! the buffers have grown to size.
+
+mod interaction;
+mod rates;
+
+pub use interaction::InteractionSet;
+
+use crate::boundary::Boundary;
+use crate::conduction::PriceConductivity;
+use crate::detonation::Detonation;
+use crate::diagnostics::{FailedParticle, Failure, PhaseTimes, Totals};
+use crate::geometry::{smoothing_length, Geometry};
+use crate::material::Material;
+use crate::neighbours::NeighbourSearch;
+use crate::particles::{FullStep, ParticleState, Rates};
+use crate::viscosity::MonaghanViscosity;
+use rayon::prelude::*;
+use std::time::Instant;
+
+/// Particles per rayon task: small runs stay on one thread, large ones split evenly.
+const MIN_CHUNK: usize = 512;
+
+/// Numerical parameters of a run (defaults: the seed's values).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SchemeConfig {
+    /// η in h = η (m/ρ)^(1/D); seed: 1.5.
+    pub h_factor: f64,
+    /// Courant number ξ of the time-step rule; seed: 0.3.
+    pub cfl: f64,
+    /// Artificial viscosity; seed: α = 1, β = 10, η = 0.1 h.
+    pub viscosity: MonaghanViscosity,
+    /// Optional artificial heat conduction (off in the seed's scheme).
+    pub conduction: Option<PriceConductivity>,
+    /// Smallest acceptable time step [s]; a smaller one stops the run.
+    pub min_time_step: f64,
+}
+
+impl Default for SchemeConfig {
+    fn default() -> Self {
+        SchemeConfig {
+            h_factor: 1.5,
+            cfl: 0.3,
+            viscosity: MonaghanViscosity::default(),
+            conduction: None,
+            min_time_step: 1e-30,
+        }
+    }
+}
+
+/// Axis-aligned bounds of the domain [m]; a particle leaving them stops the run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bounds<const D: usize> {
+    pub min: [f64; D],
+    pub max: [f64; D],
+}
+
+/// Field that can be interpolated at a point.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Field {
+    Pressure,
+    Density,
+    /// Velocity component k.
+    Velocity(usize),
+    SpecificEnergy,
+}
+
+/// A run: particles, materials, the scheme and its geometry and neighbour search.
+pub struct Simulation<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> {
+    geometry: G,
+    search: S,
+    scheme: SchemeConfig,
+    materials: Vec<Material>,
+    detonation: Option<Detonation<D>>,
+    boundaries: Vec<Boundary<D>>,
+    bounds: Option<Bounds<D>>,
+    /// Keep particles sorted along x (needed by the 1D sorted sweep).
+    keep_sorted: bool,
+    /// Persistent state (what a checkpoint holds).
+    pub state: ParticleState<D>,
+    current: Vec<FullStep<D>>,
+    rates: Vec<Rates<D>>,
+    set: InteractionSet<D>,
+    stable_dt: f64,
+    evaluated: bool,
+    times: PhaseTimes,
+    pair_count: u64,
+}
+
+impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> {
+    /// Build a run. Explosive particles get their lighting time and initial burn state
+    /// from the detonation model when the state is at t = 0 (a restored state keeps its own).
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        geometry: G,
+        search: S,
+        scheme: SchemeConfig,
+        materials: Vec<Material>,
+        detonation: Option<Detonation<D>>,
+        boundaries: Vec<Boundary<D>>,
+        bounds: Option<Bounds<D>>,
+        mut state: ParticleState<D>,
+        fresh_start: bool,
+    ) -> Self {
+        let keep_sorted = D == 1;
+        if fresh_start {
+            for i in 0..state.len() {
+                let m = &materials[state.material[i] as usize];
+                if let Some(ex) = &m.explosive {
+                    match &detonation {
+                        Some(model) => {
+                            state.lighting_time[i] = model.lighting_time(&state.position[i], ex.detonation_velocity);
+                            state.burn_fraction[i] = match model {
+                                Detonation::Artificial => 1.0,
+                                Detonation::Real { .. } => 0.0,
+                            };
+                        }
+                        // An explosive without a detonation model is inert products.
+                        None => state.burn_fraction[i] = 1.0,
+                    }
+                }
+            }
+            if keep_sorted && !state.is_sorted_along_x() {
+                state.sort_along_x();
+            }
+        }
+        let n = state.len();
+        Simulation {
+            geometry,
+            search,
+            scheme,
+            materials,
+            detonation,
+            boundaries,
+            bounds,
+            keep_sorted,
+            state,
+            current: vec![FullStep::default(); n],
+            rates: vec![Rates::default(); n],
+            set: InteractionSet::default(),
+            stable_dt: f64::INFINITY,
+            evaluated: false,
+            times: PhaseTimes::default(),
+            pair_count: 0,
+        }
+    }
+
+    pub fn geometry(&self) -> &G {
+        &self.geometry
+    }
+    pub fn materials(&self) -> &[Material] {
+        &self.materials
+    }
+    pub fn scheme(&self) -> &SchemeConfig {
+        &self.scheme
+    }
+    pub fn time(&self) -> f64 {
+        self.state.time
+    }
+    pub fn step(&self) -> u64 {
+        self.state.step
+    }
+    pub fn len(&self) -> usize {
+        self.state.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.state.is_empty()
+    }
+    /// Full-step fields at the current time (valid after `evaluate`).
+    pub fn current(&self) -> &[FullStep<D>] {
+        &self.current
+    }
+    /// Rates at the current time (valid after `evaluate`).
+    pub fn rates(&self) -> &[Rates<D>] {
+        &self.rates
+    }
+    /// Stable time step from the last evaluation [s].
+    pub fn stable_time_step(&self) -> f64 {
+        self.stable_dt
+    }
+    pub fn phase_times(&self) -> PhaseTimes {
+        self.times
+    }
+    /// Number of (i, j) pair evaluations so far (each ordered pair once).
+    pub fn pair_interactions(&self) -> u64 {
+        self.pair_count
+    }
+    /// Number of ghost particles in the last interaction set.
+    pub fn ghost_count(&self) -> usize {
+        self.set.ghost_count(self.state.len())
+    }
+
+    /// Compute the full-step fields and rates at the current time and return the
+    /// stable time step. Idempotent until the next `advance`.
+    pub fn evaluate(&mut self) -> Result<f64, Failure> {
+        if self.evaluated {
+            return Ok(self.stable_dt);
+        }
+        let t0 = Instant::now();
+        self.predict_and_equation_of_state();
+        self.check_fields()?;
+        let t1 = Instant::now();
+        let half_support = 0.5 * self.geometry.support_radius(1.0);
+        self.set.rebuild(&self.state.position, &self.current, &self.state.mass, &self.boundaries, half_support);
+        let t2 = Instant::now();
+        self.search.update(&self.set.x, &self.set.h, self.geometry.support_radius(1.0));
+        let t3 = Instant::now();
+        let pairs = rates::compute(&self.geometry, &self.search, &self.scheme, &self.set, &mut self.rates);
+        self.pair_count += pairs;
+        let dt = self
+            .rates
+            .par_iter()
+            .with_min_len(MIN_CHUNK)
+            .map(|r| r.time_step)
+            .reduce(|| f64::INFINITY, f64::min);
+        let t4 = Instant::now();
+        self.times.predict_eos += (t1 - t0).as_secs_f64();
+        self.times.boundaries += (t2 - t1).as_secs_f64();
+        self.times.neighbours += (t3 - t2).as_secs_f64();
+        self.times.rates += (t4 - t3).as_secs_f64();
+        self.check_rates(dt)?;
+        self.stable_dt = dt;
+        self.evaluated = true;
+        Ok(dt)
+    }
+
+    /// Leapfrog kick and drift by Δt [s]; the clock advances to t + Δt (or to
+    /// `land_on`, when given, so that output times are hit exactly).
+    pub fn advance(&mut self, dt: f64, land_on: Option<f64>) {
+        assert!(self.evaluated, "evaluate() must precede advance()");
+        let t0 = Instant::now();
+        let kick = 0.5 * (self.state.previous_dt + dt);
+        let rates = &self.rates;
+        self.state
+            .position
+            .par_iter_mut()
+            .zip(self.state.half.par_iter_mut())
+            .enumerate()
+            .with_min_len(MIN_CHUNK)
+            .for_each(|(i, (x, half))| {
+                let r = &rates[i];
+                half.density += kick * r.density;
+                half.specific_energy += kick * r.specific_energy;
+                for k in 0..D {
+                    half.velocity[k] += kick * r.acceleration[k];
+                    x[k] += dt * half.velocity[k];
+                }
+            });
+        std::mem::swap(&mut self.rates, &mut self.state.previous_rates);
+        self.state.previous_dt = dt;
+        self.state.time = land_on.unwrap_or(self.state.time + dt);
+        self.state.step += 1;
+        if self.keep_sorted && !self.state.is_sorted_along_x() {
+            self.state.sort_along_x();
+        }
+        self.evaluated = false;
+        self.times.integrate += t0.elapsed().as_secs_f64();
+    }
+
+    fn predict_and_equation_of_state(&mut self) {
+        let half_dt = 0.5 * self.state.previous_dt;
+        let time = self.state.time;
+        let eta = self.scheme.h_factor;
+        let ParticleState { half, previous_rates, position, mass, material, lighting_time, burn_fraction, .. } =
+            &mut self.state;
+        let (half, previous_rates, position, mass, material, lighting_time) =
+            (&*half, &*previous_rates, &*position, &*mass, &*material, &*lighting_time);
+        let (materials, detonation, geometry) = (&self.materials, &self.detonation, &self.geometry);
+        self.current
+            .par_iter_mut()
+            .zip(burn_fraction.par_iter_mut())
+            .enumerate()
+            .with_min_len(MIN_CHUNK)
+            .for_each(|(i, (out, burn))| {
+                let hs = &half[i];
+                let r = &previous_rates[i];
+                let density = hs.density + half_dt * r.density;
+                let specific_energy = hs.specific_energy + half_dt * r.specific_energy;
+                let mut velocity = hs.velocity;
+                for k in 0..D {
+                    velocity[k] += half_dt * r.acceleration[k];
+                }
+                let h = smoothing_length(geometry, eta, &position[i], mass[i], density);
+                let material = &materials[material[i] as usize];
+                if let (Some(ex), Some(model)) = (&material.explosive, detonation) {
+                    *burn = model.burn_fraction(*burn, time, lighting_time[i], h, density, ex);
+                }
+                let (p, c) = material.eos.pressure_and_sound_speed(density, specific_energy);
+                *out = FullStep {
+                    density,
+                    velocity,
+                    specific_energy,
+                    smoothing_length: h,
+                    pressure: *burn * p,
+                    sound_speed: c,
+                };
+            });
+    }
+
+    fn failure(&self, i: Option<usize>, quantity: &str, problem: String) -> Failure {
+        Failure {
+            quantity: quantity.to_string(),
+            problem,
+            particle: i.map(|i| FailedParticle {
+                index: i,
+                id: self.state.id[i],
+                material: self.materials[self.state.material[i] as usize].name.clone(),
+                position: self.state.position[i].to_vec(),
+            }),
+            step: self.state.step,
+            time: self.state.time,
+        }
+    }
+
+    fn check_fields(&self) -> Result<(), Failure> {
+        let bad = |i: usize| -> Option<(&'static str, String)> {
+            let s = &self.current[i];
+            let x = &self.state.position[i];
+            let describe = |v: f64| if v.is_nan() { "is NaN".to_string() } else { format!("is not finite ({v})") };
+            if !crate::vector::is_finite(x) {
+                return Some(("position", "is not finite".to_string()));
+            }
+            if !s.density.is_finite() {
+                return Some(("density", describe(s.density)));
+            }
+            if s.density <= 0.0 {
+                return Some(("density", format!("is not positive ({:e} kg/m³)", s.density)));
+            }
+            if !crate::vector::is_finite(&s.velocity) {
+                return Some(("velocity", "is not finite".to_string()));
+            }
+            if !s.specific_energy.is_finite() {
+                return Some(("specific energy", describe(s.specific_energy)));
+            }
+            if !(s.smoothing_length.is_finite() && s.smoothing_length > 0.0) {
+                return Some(("smoothing length", format!("is not positive and finite ({:e} m)", s.smoothing_length)));
+            }
+            if !s.pressure.is_finite() {
+                return Some(("pressure", describe(s.pressure)));
+            }
+            if !s.sound_speed.is_finite() {
+                return Some(("sound speed", describe(s.sound_speed)));
+            }
+            if let Some(b) = &self.bounds {
+                for k in 0..D {
+                    if x[k] < b.min[k] || x[k] > b.max[k] {
+                        return Some((
+                            "position",
+                            format!("left the domain [{:e}, {:e}] m along axis {k}", b.min[k], b.max[k]),
+                        ));
+                    }
+                }
+            }
+            None
+        };
+        let first = (0..self.current.len()).into_par_iter().with_min_len(MIN_CHUNK).find_first(|&i| bad(i).is_some());
+        match first {
+            Some(i) => {
+                let (q, p) = bad(i).unwrap();
+                Err(self.failure(Some(i), q, p))
+            }
+            None => Ok(()),
+        }
+    }
+
+    fn check_rates(&self, dt: f64) -> Result<(), Failure> {
+        let first = (0..self.rates.len()).into_par_iter().with_min_len(MIN_CHUNK).find_first(|&i| {
+            let r = &self.rates[i];
+            !(r.density.is_finite() && r.specific_energy.is_finite() && crate::vector::is_finite(&r.acceleration))
+        });
+        if let Some(i) = first {
+            return Err(self.failure(Some(i), "rates", "are not finite (dρ/dt, dv/dt or du/dt)".to_string()));
+        }
+        if !(dt >= self.scheme.min_time_step) {
+            let i = self.rates.iter().position(|r| r.time_step == dt);
+            return Err(self.failure(
+                i,
+                "time step",
+                format!("{dt:e} s is below the floor {:e} s", self.scheme.min_time_step),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Shepard-normalised SPH interpolation of a field at a point (valid after
+    /// `evaluate`): Σ V_j f_j W / Σ V_j W over real and ghost particles, V_j the
+    /// coordinate volume. `None` if no particle covers the point.
+    pub fn interpolate(&self, point: &[f64; D], field: Field) -> Option<f64> {
+        let set = &self.set;
+        let (mut num, mut den) = (0.0, 0.0);
+        self.search.for_each_covering(&set.x, &set.h, point, |j| {
+            let w = self.geometry.interpolation_kernel(point, &set.x[j], set.h[j])
+                * self.geometry.coordinate_volume(&set.x[j], set.m[j], set.rho[j]);
+            let f = match field {
+                Field::Pressure => set.p[j],
+                Field::Density => set.rho[j],
+                Field::Velocity(k) => set.v[j][k],
+                Field::SpecificEnergy => set.u[j],
+            };
+            num += w * f;
+            den += w;
+        });
+        (den > 0.0).then(|| num / den)
+    }
+
+    /// Time spent on gauges is accounted by the caller through this hook.
+    pub fn add_gauge_time(&mut self, seconds: f64) {
+        self.times.gauges += seconds;
+    }
+
+    /// Conserved totals of the current full-step state (valid after `evaluate`),
+    /// summed in particle order.
+    pub fn totals(&self) -> Totals {
+        let mut t = Totals { momentum: vec![0.0; D], ..Default::default() };
+        for (i, s) in self.current.iter().enumerate() {
+            let m = self.state.mass[i];
+            t.mass += m;
+            let mut v2 = 0.0;
+            for k in 0..D {
+                t.momentum[k] += m * s.velocity[k];
+                v2 += s.velocity[k] * s.velocity[k];
+            }
+            t.kinetic_energy += 0.5 * m * v2;
+            t.internal_energy += m * s.specific_energy;
+        }
+        t
+    }
+}

@@ -1,0 +1,180 @@
+//! Equations of state p = p(ρ, u).
+//!
+//! Every model gives its pressure p [Pa] from density ρ [kg/m³] and specific internal
+//! energy u [J/kg], the partial derivatives ∂p/∂ρ|_u and ∂p/∂u|_ρ analytically, and from
+//! them the adiabatic sound speed
+//!
+//!   c² = ∂p/∂ρ|_u + (p/ρ²) ∂p/∂u|_ρ          [m²/s²].
+//!
+//! A model checks its parameters when it is built (`validate`): finite, of the right
+//! sign, and c² > 0 over the model's stated range, so a bad material fails before the
+//! first time step.
+//!
+//! One file per model; the `Eos` enum is the closed set the engine dispatches on with a
+//! `match` (static, no virtual calls). Adding a model touches its file, a line here,
+//! a test and a material data file.
+
+mod ideal_gas;
+mod jwl;
+mod water_polynomial;
+
+pub use ideal_gas::IdealGas;
+pub use jwl::Jwl;
+pub use water_polynomial::WaterPolynomial;
+
+use std::fmt;
+
+/// A parameter set that cannot be used, with the parameter named.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EosError {
+    /// Name of the offending parameter, as it appears in material files.
+    pub parameter: String,
+    /// What is wrong with it.
+    pub message: String,
+}
+
+impl fmt::Display for EosError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}: {}", self.parameter, self.message)
+    }
+}
+
+impl std::error::Error for EosError {}
+
+pub(crate) fn require(ok: bool, parameter: &str, message: impl Into<String>) -> Result<(), EosError> {
+    if ok {
+        Ok(())
+    } else {
+        Err(EosError { parameter: parameter.to_string(), message: message.into() })
+    }
+}
+
+pub(crate) fn require_finite(value: f64, parameter: &str) -> Result<(), EosError> {
+    require(value.is_finite(), parameter, format!("must be a finite number, got {value}"))
+}
+
+/// The behaviour every equation of state provides.
+pub trait EquationOfState {
+    /// p(ρ, u) [Pa].
+    fn pressure(&self, density: f64, specific_energy: f64) -> f64;
+    /// ∂p/∂ρ at constant u [m²/s²].
+    fn dp_ddensity(&self, density: f64, specific_energy: f64) -> f64;
+    /// ∂p/∂u at constant ρ [kg/m³].
+    fn dp_denergy(&self, density: f64, specific_energy: f64) -> f64;
+
+    /// Adiabatic sound speed squared c² = ∂p/∂ρ|_u + (p/ρ²) ∂p/∂u|_ρ [m²/s²].
+    fn sound_speed_squared(&self, density: f64, specific_energy: f64) -> f64 {
+        let p = self.pressure(density, specific_energy);
+        self.dp_ddensity(density, specific_energy)
+            + p / (density * density) * self.dp_denergy(density, specific_energy)
+    }
+}
+
+/// The closed set of equations of state, dispatched statically with `match`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Eos {
+    IdealGas(IdealGas),
+    Jwl(Jwl),
+    WaterPolynomial(WaterPolynomial),
+}
+
+impl Eos {
+    /// Name used in material files (`eos = "..."`).
+    pub fn name(&self) -> &'static str {
+        match self {
+            Eos::IdealGas(_) => "ideal_gas",
+            Eos::Jwl(_) => "jwl",
+            Eos::WaterPolynomial(_) => "water_polynomial",
+        }
+    }
+
+    /// Check the parameters (finite, signs, c² > 0 over the stated range).
+    pub fn validate(&self) -> Result<(), EosError> {
+        match self {
+            Eos::IdealGas(e) => e.validate(),
+            Eos::Jwl(e) => e.validate(),
+            Eos::WaterPolynomial(e) => e.validate(),
+        }
+    }
+
+    /// Pressure [Pa] and sound speed [m/s] at (ρ, u), the pair the engine needs each step.
+    /// Where the model's c² is not positive (far outside its range) the sound speed is
+    /// returned as 0 so the caller's diagnostics, not a NaN, report it.
+    #[inline]
+    pub fn pressure_and_sound_speed(&self, density: f64, specific_energy: f64) -> (f64, f64) {
+        match self {
+            Eos::IdealGas(e) => e.pressure_and_sound_speed(density, specific_energy),
+            Eos::Jwl(e) => e.pressure_and_sound_speed(density, specific_energy),
+            Eos::WaterPolynomial(e) => e.pressure_and_sound_speed(density, specific_energy),
+        }
+    }
+}
+
+impl EquationOfState for Eos {
+    fn pressure(&self, rho: f64, u: f64) -> f64 {
+        match self {
+            Eos::IdealGas(e) => e.pressure(rho, u),
+            Eos::Jwl(e) => e.pressure(rho, u),
+            Eos::WaterPolynomial(e) => e.pressure(rho, u),
+        }
+    }
+    fn dp_ddensity(&self, rho: f64, u: f64) -> f64 {
+        match self {
+            Eos::IdealGas(e) => e.dp_ddensity(rho, u),
+            Eos::Jwl(e) => e.dp_ddensity(rho, u),
+            Eos::WaterPolynomial(e) => e.dp_ddensity(rho, u),
+        }
+    }
+    fn dp_denergy(&self, rho: f64, u: f64) -> f64 {
+        match self {
+            Eos::IdealGas(e) => e.dp_denergy(rho, u),
+            Eos::Jwl(e) => e.dp_denergy(rho, u),
+            Eos::WaterPolynomial(e) => e.dp_denergy(rho, u),
+        }
+    }
+}
+
+#[inline(always)]
+pub(crate) fn sqrt_or_zero(c2: f64) -> f64 {
+    if c2 > 0.0 {
+        c2.sqrt()
+    } else {
+        0.0
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod test_support {
+    use super::EquationOfState;
+
+    /// Central finite-difference check of the analytic ∂p/∂ρ, ∂p/∂u and c²:
+    /// relative error below `tol` (reference: the definition of the derivative).
+    pub fn check_derivatives(eos: &impl EquationOfState, rho: f64, u: f64, tol: f64) {
+        let dr = rho * 1e-6;
+        let du = (u.abs() + eos.pressure(rho, u).abs() / rho + 1.0) * 1e-6;
+        let fd_rho = (eos.pressure(rho + dr, u) - eos.pressure(rho - dr, u)) / (2.0 * dr);
+        let fd_u = (eos.pressure(rho, u + du) - eos.pressure(rho, u - du)) / (2.0 * du);
+        let an_rho = eos.dp_ddensity(rho, u);
+        let an_u = eos.dp_denergy(rho, u);
+        let scale_rho = an_rho.abs().max(1e-300);
+        let scale_u = an_u.abs().max(1e-300);
+        assert!(
+            ((fd_rho - an_rho) / scale_rho).abs() < tol,
+            "dp/drho at rho={rho}, u={u}: analytic {an_rho}, finite difference {fd_rho}"
+        );
+        assert!(
+            ((fd_u - an_u) / scale_u).abs() < tol,
+            "dp/du at rho={rho}, u={u}: analytic {an_u}, finite difference {fd_u}"
+        );
+        // Sound speed: c² equals dp/dρ along an isentrope du = (p/ρ²) dρ.
+        let p = eos.pressure(rho, u);
+        let u_plus = u + p / (rho * rho) * dr;
+        let u_minus = u - p / (rho * rho) * dr;
+        let fd_c2 = (eos.pressure(rho + dr, u_plus) - eos.pressure(rho - dr, u_minus)) / (2.0 * dr);
+        let c2 = eos.sound_speed_squared(rho, u);
+        assert!(
+            ((fd_c2 - c2) / c2.abs().max(1e-300)).abs() < tol,
+            "c² at rho={rho}, u={u}: analytic {c2}, isentropic finite difference {fd_c2}"
+        );
+    }
+}

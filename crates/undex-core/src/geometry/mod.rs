@@ -1,0 +1,80 @@
+//! Coordinate geometry of a run: how a pair of particles sees the kernel.
+//!
+//! The pair loops never call a kernel directly. They ask the geometry for the kernel
+//! gradients of a pair, ∂W_ij/∂x_i and ∂W_ij/∂x_j, and write every equation in terms
+//! of both, so the same pair physics serves
+//!
+//! * `Planar<D, K>`: Cartesian space in D = 1, 2, 3 with kernel K (W depends on
+//!   |x_i − x_j| only, so ∂W/∂x_j = −∂W/∂x_i and the seed's equations follow exactly);
+//! * `Spherical`: 1D spherical symmetry, where each particle is a spherical shell and
+//!   the kernel is the 3D kernel integrated over the shell (Omang, Børve & Trulsen 2006).
+//!   There W_ij depends on r_i and r_j separately and the self-term is not zero.
+
+mod planar;
+mod spherical;
+
+pub use planar::Planar;
+pub use spherical::Spherical;
+
+/// Kernel gradients of one pair (i, j) [1/m^(D+1)].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PairGradients<const D: usize> {
+    /// ∂W_ij/∂x_i.
+    pub grad_i: [f64; D],
+    /// ∂W_ij/∂x_j.
+    pub grad_j: [f64; D],
+}
+
+/// What the engine needs to know about the coordinates.
+pub trait Geometry<const D: usize>: Copy + Send + Sync + 'static {
+    /// Name used in case files (`geometry = "..."`).
+    fn name(&self) -> &'static str;
+
+    /// Kernel support radius for smoothing length h [m].
+    fn support_radius(&self, h: f64) -> f64;
+
+    /// Gradients of W(x_i, x_j, h_ij), or `None` when the pair is outside the support.
+    fn pair_gradients(&self, xi: &[f64; D], xj: &[f64; D], hij: f64) -> Option<PairGradients<D>>;
+
+    /// Kernel value W(x_i, x_j, h_ij) [1/m^D]; 0 outside the support.
+    fn pair_value(&self, xi: &[f64; D], xj: &[f64; D], hij: f64) -> f64;
+
+    /// Whether a particle interacts with itself through the kernel gradient
+    /// (false in planar geometry, where ∇W(0) = 0).
+    const HAS_SELF_GRADIENT: bool;
+
+    /// Self-gradient ∂W(x_i, x_i, h)/∂x_i taken in the first argument only.
+    fn self_gradient(&self, xi: &[f64; D], hi: f64) -> [f64; D];
+
+    /// Measure of the coordinate element a particle of mass m [kg] at density ρ
+    /// occupies, as a length^D: m/ρ in planar geometry, m/(4π r² ρ) (the radial
+    /// thickness of the shell) in spherical. The smoothing length is η times its D-th root.
+    fn coordinate_volume(&self, x: &[f64; D], mass: f64, density: f64) -> f64;
+
+    /// Mass [kg] of a particle of density ρ occupying coordinate volume `dv` at x
+    /// (inverse of `coordinate_volume`).
+    fn mass_of(&self, x: &[f64; D], coordinate_volume: f64, density: f64) -> f64;
+
+    /// Kernel used to interpolate fields at a fixed point (gauges): a weight in the
+    /// coordinates, Shepard-normalised by the caller.
+    fn interpolation_kernel(&self, point: &[f64; D], xj: &[f64; D], hj: f64) -> f64;
+}
+
+/// Smoothing length h = η · (coordinate volume)^(1/D) [m] (the law used throughout undex;
+/// initial h = η · spacing with η = 1.5 in the seed).
+#[inline(always)]
+pub fn smoothing_length<const D: usize, G: Geometry<D>>(
+    geometry: &G,
+    eta: f64,
+    x: &[f64; D],
+    mass: f64,
+    density: f64,
+) -> f64 {
+    let v = geometry.coordinate_volume(x, mass, density);
+    match D {
+        1 => eta * v,
+        2 => eta * v.sqrt(),
+        3 => eta * v.cbrt(),
+        _ => eta * v.powf(1.0 / D as f64),
+    }
+}

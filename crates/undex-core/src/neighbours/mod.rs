@@ -1,0 +1,158 @@
+//! Neighbour search with variable smoothing length.
+//!
+//! Two particles i, j interact when |x_i − x_j| < κ h_ij with h_ij = (h_i + h_j)/2 and κ
+//! the kernel's support factor (2 for the cubic spline), i.e. when
+//! |x_i − x_j| < R_i + R_j with reach R = κ h / 2. A point p (a gauge) sees particle j
+//! when |p − x_j| < κ h_j = 2 R_j.
+//!
+//! Implementations:
+//! * `SortedSweep` (1D): exact for any distribution of h, O(neighbours) per query, on
+//!   particles sorted by position; used by every 1D run.
+//! * `CellList` (any D): uniform cells of size κ·max(h); exact for any h, efficient when
+//!   h varies little; used in 2D and 3D.
+//! * `BruteForce`: O(N) per query, kept as the test oracle.
+//!
+//! All visit neighbours in an order fixed by the positions alone, so sums over
+//! neighbours are reproducible bit for bit whatever the number of threads.
+
+mod brute_force;
+mod cell_list;
+mod sorted_sweep;
+
+pub use brute_force::BruteForce;
+pub use cell_list::CellList;
+pub use sorted_sweep::SortedSweep;
+
+/// A neighbour search structure over one set of positions and smoothing lengths.
+pub trait NeighbourSearch<const D: usize>: Send + Sync {
+    /// Rebuild for positions `x` [m] and smoothing lengths `h` [m]; `support_factor` is κ.
+    /// Reuses its buffers: no allocation once they are large enough.
+    fn update(&mut self, x: &[[f64; D]], h: &[f64], support_factor: f64);
+
+    /// Call `f(j)` for every j ≠ i within reach of particle i.
+    fn for_each_neighbour<F: FnMut(usize)>(&self, x: &[[f64; D]], h: &[f64], i: usize, f: F);
+
+    /// Call `f(j)` for every particle j whose kernel support covers the point `p`.
+    fn for_each_covering<F: FnMut(usize)>(&self, x: &[[f64; D]], h: &[f64], p: &[f64; D], f: F);
+}
+
+#[inline(always)]
+pub(crate) fn within_pair_reach<const D: usize>(xi: &[f64; D], xj: &[f64; D], reach: f64) -> bool {
+    let mut r2 = 0.0;
+    for k in 0..D {
+        let d = xi[k] - xj[k];
+        r2 += d * d;
+    }
+    r2 < reach * reach
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Deterministic pseudo-random numbers (SplitMix64) so the test inputs are fixed.
+    struct SplitMix(u64);
+    impl SplitMix {
+        fn next(&mut self) -> f64 {
+            self.0 = self.0.wrapping_add(0x9E3779B97F4A7C15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58476D1CE4E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D049BB133111EB);
+            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    fn collect<const D: usize, S: NeighbourSearch<D>>(s: &S, x: &[[f64; D]], h: &[f64]) -> Vec<Vec<usize>> {
+        (0..x.len())
+            .map(|i| {
+                let mut v = Vec::new();
+                s.for_each_neighbour(x, h, i, |j| v.push(j));
+                v.sort_unstable();
+                v
+            })
+            .collect()
+    }
+
+    fn cloud<const D: usize>(n: usize, seed: u64, h_spread: f64) -> (Vec<[f64; D]>, Vec<f64>) {
+        let mut rng = SplitMix(seed);
+        let mut x = Vec::with_capacity(n);
+        let mut h = Vec::with_capacity(n);
+        let spacing = (1.0 / n as f64).powf(1.0 / D as f64);
+        for _ in 0..n {
+            let mut p = [0.0; D];
+            for c in p.iter_mut() {
+                *c = rng.next();
+            }
+            x.push(p);
+            // h varies by a factor `h_spread` across particles
+            h.push(1.5 * spacing * (1.0 + (h_spread - 1.0) * rng.next()));
+        }
+        (x, h)
+    }
+
+    fn check_equal_to_brute_force<const D: usize, S: NeighbourSearch<D>>(mut s: S, n: usize, h_spread: f64) {
+        let (mut x, h) = cloud::<D>(n, 7 + D as u64, h_spread);
+        if D == 1 {
+            // The 1D sweep works on sorted positions (the engine keeps them sorted).
+            x.sort_by(|a, b| a[0].partial_cmp(&b[0]).unwrap());
+        }
+        let mut oracle = BruteForce::default();
+        oracle.update(&x, &h, 2.0);
+        s.update(&x, &h, 2.0);
+        let expected = collect(&oracle, &x, &h);
+        assert_eq!(collect(&s, &x, &h), expected);
+        let total: usize = expected.iter().map(|v| v.len()).sum();
+        assert!(total > 2 * n, "the test cloud must have neighbours ({total})");
+        // Point queries (gauges).
+        let mut rng = SplitMix(99);
+        for _ in 0..50 {
+            let mut p = [0.0; D];
+            for c in p.iter_mut() {
+                *c = rng.next();
+            }
+            let mut a = Vec::new();
+            let mut b = Vec::new();
+            oracle.for_each_covering(&x, &h, &p, |j| a.push(j));
+            s.for_each_covering(&x, &h, &p, |j| b.push(j));
+            a.sort_unstable();
+            b.sort_unstable();
+            assert_eq!(a, b);
+        }
+    }
+
+    /// Oracle: brute force. Measure: identical neighbour sets. Tolerance: none (exact).
+    #[test]
+    fn sorted_sweep_equals_brute_force_1d_variable_h() {
+        check_equal_to_brute_force::<1, _>(SortedSweep::default(), 2000, 1.0);
+        check_equal_to_brute_force::<1, _>(SortedSweep::default(), 2000, 20.0);
+    }
+
+    #[test]
+    fn cell_list_equals_brute_force_1d_2d_3d_variable_h() {
+        check_equal_to_brute_force::<1, _>(CellList::<1>::default(), 2000, 4.0);
+        check_equal_to_brute_force::<2, _>(CellList::<2>::default(), 2000, 4.0);
+        check_equal_to_brute_force::<3, _>(CellList::<3>::default(), 3000, 4.0);
+        check_equal_to_brute_force::<3, _>(CellList::<3>::default(), 3000, 1.0);
+    }
+
+    /// A 1D set whose smoothing lengths jump by 1000× (graded water next to a fine
+    /// charge): the sweep must still find the far-reaching coarse particles.
+    #[test]
+    fn sorted_sweep_handles_extreme_h_contrast() {
+        let mut x = Vec::new();
+        let mut h = Vec::new();
+        for i in 0..200 {
+            x.push([i as f64 * 1e-3]);
+            h.push(1.5e-3);
+        }
+        for i in 0..20 {
+            x.push([0.2 + i as f64 * 1.0]);
+            h.push(1.5);
+        }
+        let mut oracle = BruteForce::default();
+        oracle.update(&x, &h, 2.0);
+        let mut s = SortedSweep::default();
+        s.update(&x, &h, 2.0);
+        assert_eq!(collect(&s, &x, &h), collect(&oracle, &x, &h));
+    }
+}

@@ -1,0 +1,1 @@
+//! Exact and empirical reference solutions used by tests, plots and reports.

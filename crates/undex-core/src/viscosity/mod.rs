@@ -1,0 +1,5 @@
+//! Artificial viscosity Π_ij.
+
+mod monaghan;
+
+pub use monaghan::MonaghanViscosity;
