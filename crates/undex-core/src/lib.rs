@@ -13,6 +13,7 @@ pub mod detonation;
 pub mod diagnostics;
 pub mod engine;
 pub mod eos;
+pub mod gauge_analysis;
 pub mod geometry;
 pub mod kernel;
 pub mod material;
@@ -22,4 +23,4 @@ pub mod reference;
 pub mod vector;
 pub mod viscosity;
 
-pub use engine::{Bounds, Field, SchemeConfig, Simulation};
+pub use engine::{Bounds, DensityMethod, Field, SchemeConfig, Simulation, SmoothingLengthLaw};

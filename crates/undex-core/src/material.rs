@@ -14,6 +14,9 @@ pub struct Explosive {
     pub specific_energy: f64,
     /// Density of the unreacted explosive ρ0 [kg/m³].
     pub density: f64,
+    /// Relative volume of the CJ state V_CJ = ρ0/ρ_CJ of the products (used by the
+    /// compression-driven "beta" burn).
+    pub cj_relative_volume: f64,
 }
 
 /// A material of a run: a name (as in the case file), its EOS and, for explosives,

@@ -104,6 +104,8 @@ pub struct ParticleState<const D: usize> {
     pub burn_fraction: Vec<f64>,
     /// Lighting time of explosive particles [s] (−∞ for inert materials).
     pub lighting_time: Vec<f64>,
+    /// Smoothing length at t = 0 [m] (used by the constant-h law).
+    pub initial_smoothing_length: Vec<f64>,
     /// Simulated time t [s].
     pub time: f64,
     /// Number of completed steps.
@@ -130,6 +132,7 @@ impl<const D: usize> ParticleState<D> {
             previous_rates: vec![Rates { time_step: f64::INFINITY, ..Default::default() }; n],
             burn_fraction: vec![1.0; n],
             lighting_time: vec![f64::NEG_INFINITY; n],
+            initial_smoothing_length: vec![0.0; n],
             time: 0.0,
             step: 0,
             previous_dt: 0.0,
@@ -165,10 +168,12 @@ impl<const D: usize> ParticleState<D> {
         apply(&mut self.previous_rates, perm);
         apply(&mut self.burn_fraction, perm);
         apply(&mut self.lighting_time, perm);
+        apply(&mut self.initial_smoothing_length, perm);
     }
 
-    /// Sort along x (stable; ties broken by id so the result is unique).
-    pub fn sort_along_x(&mut self) {
+    /// Sort along x (ties broken by id so the result is unique); returns the
+    /// permutation applied (new index k holds old particle perm[k]).
+    pub fn sort_along_x(&mut self) -> Vec<usize> {
         let mut perm: Vec<usize> = (0..self.len()).collect();
         perm.sort_by(|&a, &b| {
             self.position[a][0]
@@ -176,5 +181,6 @@ impl<const D: usize> ParticleState<D> {
                 .then(self.id[a].cmp(&self.id[b]))
         });
         self.reorder(&perm);
+        perm
     }
 }

@@ -42,8 +42,9 @@ pub enum BurnRule {
     Instant,
     /// F ramps to 1 over `width` smoothing lengths of front travel.
     Ramp { width: f64 },
-    /// Ramp, or compression-driven burn with V_CJ = ρ0/ρ_CJ, whichever is larger.
-    RampBeta { width: f64, v_cj: f64 },
+    /// Ramp, or compression-driven burn with the explosive's V_CJ = ρ0/ρ_CJ, whichever
+    /// is larger.
+    RampBeta { width: f64 },
 }
 
 impl BurnRule {
@@ -59,8 +60,8 @@ impl BurnRule {
                 }
             }
             BurnRule::Ramp { width } => ramp(time, lighting_time, h, width, ex.detonation_velocity),
-            BurnRule::RampBeta { width, v_cj } => {
-                let beta = ((1.0 - ex.density / density) / (1.0 - v_cj)).clamp(0.0, 1.0);
+            BurnRule::RampBeta { width } => {
+                let beta = ((1.0 - ex.density / density) / (1.0 - ex.cj_relative_volume)).clamp(0.0, 1.0);
                 ramp(time, lighting_time, h, width, ex.detonation_velocity).max(beta)
             }
         }
@@ -76,7 +77,8 @@ fn ramp(time: f64, lighting_time: f64, h: f64, width: f64, d: f64) -> f64 {
 mod tests {
     use super::*;
 
-    const TNT: Explosive = Explosive { detonation_velocity: 6930.0, specific_energy: 4.29e6, density: 1630.0 };
+    const TNT: Explosive =
+        Explosive { detonation_velocity: 6930.0, specific_energy: 4.29e6, density: 1630.0, cj_relative_volume: 0.73 };
 
     #[test]
     fn lighting_time_is_distance_over_velocity() {
@@ -98,8 +100,8 @@ mod tests {
 
     #[test]
     fn beta_burn_starts_under_compression() {
-        let v_cj = 0.73;
-        let r = BurnRule::RampBeta { width: 1.5, v_cj };
+        let v_cj = TNT.cj_relative_volume;
+        let r = BurnRule::RampBeta { width: 1.5 };
         // unlit but compressed half-way to the CJ volume
         let rho = 1630.0 / (1.0 - 0.5 * (1.0 - v_cj));
         assert!((r.fraction(-1.0, 0.0, 1e-4, rho, &TNT) - 0.5).abs() < 1e-12);

@@ -22,12 +22,15 @@ pub struct InteractionSet<const D: usize> {
     pub u: Vec<f64>,
     /// Index of the first real particle.
     pub first_real: usize,
+    /// Real particle each entry copies (itself for real particles).
+    pub source: Vec<u32>,
     /// (source particle, boundary index, mirrored position[0]) of each ghost; scratch.
     ghosts: Vec<(u32, u16, f64)>,
 }
 
 impl<const D: usize> InteractionSet<D> {
-    fn push(&mut self, x: [f64; D], v: [f64; D], s: &FullStep<D>, m: f64) {
+    fn push(&mut self, source: usize, x: [f64; D], v: [f64; D], s: &FullStep<D>, m: f64) {
+        self.source.push(source as u32);
         self.x.push(x);
         self.v.push(v);
         self.rho.push(s.density);
@@ -49,6 +52,7 @@ impl<const D: usize> InteractionSet<D> {
         self.h.clear();
         self.m.clear();
         self.u.clear();
+        self.source.clear();
         self.ghosts.clear();
     }
 
@@ -91,7 +95,7 @@ impl<const D: usize> InteractionSet<D> {
         }
         self.first_real = self.x.len();
         for i in 0..n {
-            self.push(positions[i], fields[i].velocity, &fields[i], masses[i]);
+            self.push(i, positions[i], fields[i].velocity, &fields[i], masses[i]);
         }
         for &(i, bi, _) in &ghosts[split..] {
             self.push_ghost(i as usize, bi as usize, positions, fields, masses, boundaries);
@@ -111,7 +115,20 @@ impl<const D: usize> InteractionSet<D> {
         let Boundary::Symmetry(plane) = &boundaries[bi];
         let x = plane.mirror_position(&positions[i]);
         let v = plane.mirror_velocity(&fields[i].velocity);
-        self.push(x, v, &fields[i], masses[i]);
+        self.push(i, x, v, &fields[i], masses[i]);
+    }
+
+    /// Copy density, pressure, sound speed and energy from the real particles again
+    /// (after summation density and the EOS).
+    pub fn refresh_fields(&mut self, fields: &[FullStep<D>]) {
+        for k in 0..self.x.len() {
+            let s = &fields[self.source[k] as usize];
+            self.rho[k] = s.density;
+            self.p[k] = s.pressure;
+            self.p_over_rho2[k] = s.pressure / (s.density * s.density);
+            self.c[k] = s.sound_speed;
+            self.u[k] = s.specific_energy;
+        }
     }
 
     pub fn len(&self) -> usize {

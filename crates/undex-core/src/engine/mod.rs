@@ -23,6 +23,7 @@ mod rates;
 
 pub use interaction::InteractionSet;
 
+
 use crate::boundary::Boundary;
 use crate::conduction::PriceConductivity;
 use crate::detonation::Detonation;
@@ -38,11 +39,36 @@ use std::time::Instant;
 /// Particles per rayon task: small runs stay on one thread, large ones split evenly.
 const MIN_CHUNK: usize = 512;
 
+/// How the smoothing length follows the particles.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SmoothingLengthLaw {
+    /// h = η (coordinate volume)^(1/D) = η (m/ρ)^(1/D) from the current density.
+    Density,
+    /// h fixed at its initial value.
+    Constant,
+}
+
+/// How the density is obtained.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DensityMethod {
+    /// The seed's continuity equation Dρ_i/Dt = Σ_j m_j v_ij·∇_i W_ij, integrated.
+    Continuity,
+    /// Summation ρ_i = Σ_j m_j W_ij (including the particle itself), evaluated at every
+    /// step with the smoothing length predicted from the continuity rate.
+    Summation,
+}
+
 /// Numerical parameters of a run (defaults: the seed's values).
 #[derive(Clone, Debug, PartialEq)]
 pub struct SchemeConfig {
     /// η in h = η (m/ρ)^(1/D); seed: 1.5.
     pub h_factor: f64,
+    /// Variable (density) or constant smoothing length.
+    pub smoothing_length: SmoothingLengthLaw,
+    /// Initial smoothing length [m] for all particles (`None`: η × initial spacing).
+    pub initial_smoothing_length: Option<f64>,
+    /// Continuity (the seed's) or summation density.
+    pub density: DensityMethod,
     /// Courant number ξ of the time-step rule; seed: 0.3.
     pub cfl: f64,
     /// Artificial viscosity; seed: α = 1, β = 10, η = 0.1 h.
@@ -57,6 +83,9 @@ impl Default for SchemeConfig {
     fn default() -> Self {
         SchemeConfig {
             h_factor: 1.5,
+            smoothing_length: SmoothingLengthLaw::Density,
+            initial_smoothing_length: None,
+            density: DensityMethod::Continuity,
             cfl: 0.3,
             viscosity: MonaghanViscosity::default(),
             conduction: None,
@@ -97,6 +126,11 @@ pub struct Simulation<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> {
     pub state: ParticleState<D>,
     current: Vec<FullStep<D>>,
     rates: Vec<Rates<D>>,
+    /// The previous evaluation's fields and positions (swapped buffers, no copies): the
+    /// last good state when an evaluation fails.
+    previous_fields: Vec<FullStep<D>>,
+    previous_positions: Vec<[f64; D]>,
+    previous_clock: Option<(f64, u64)>,
     set: InteractionSet<D>,
     stable_dt: f64,
     evaluated: bool,
@@ -121,6 +155,11 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
     ) -> Self {
         let keep_sorted = D == 1;
         if fresh_start {
+            for i in 0..state.len() {
+                state.initial_smoothing_length[i] = scheme.initial_smoothing_length.unwrap_or_else(|| {
+                    smoothing_length(&geometry, scheme.h_factor, &state.position[i], state.mass[i], state.half[i].density)
+                });
+            }
             for i in 0..state.len() {
                 let m = &materials[state.material[i] as usize];
                 if let Some(ex) = &m.explosive {
@@ -154,6 +193,9 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
             state,
             current: vec![FullStep::default(); n],
             rates: vec![Rates::default(); n],
+            previous_fields: vec![FullStep::default(); n],
+            previous_positions: vec![[0.0; D]; n],
+            previous_clock: None,
             set: InteractionSet::default(),
             stable_dt: f64::INFINITY,
             evaluated: false,
@@ -191,6 +233,12 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
     pub fn rates(&self) -> &[Rates<D>] {
         &self.rates
     }
+    /// The last successfully evaluated state before the current one: positions, fields,
+    /// time and step. `None` before the first step.
+    pub fn last_good(&self) -> Option<(&[[f64; D]], &[FullStep<D>], f64, u64)> {
+        self.previous_clock.map(|(t, s)| (&self.previous_positions[..], &self.previous_fields[..], t, s))
+    }
+
     /// Stable time step from the last evaluation [s].
     pub fn stable_time_step(&self) -> f64 {
         self.stable_dt
@@ -214,14 +262,32 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
             return Ok(self.stable_dt);
         }
         let t0 = Instant::now();
-        self.predict_and_equation_of_state();
-        self.check_fields()?;
-        let t1 = Instant::now();
         let half_support = 0.5 * self.geometry.support_radius(1.0);
-        self.set.rebuild(&self.state.position, &self.current, &self.state.mass, &self.boundaries, half_support);
-        let t2 = Instant::now();
-        self.search.update(&self.set.x, &self.set.h, self.geometry.support_radius(1.0));
-        let t3 = Instant::now();
+        self.predict();
+        let (t1, t2, t3);
+        match self.scheme.density {
+            DensityMethod::Continuity => {
+                self.equation_of_state();
+                self.check_fields()?;
+                t1 = Instant::now();
+                self.set.rebuild(&self.state.position, &self.current, &self.state.mass, &self.boundaries, half_support);
+                t2 = Instant::now();
+                self.search.update(&self.set.x, &self.set.h, self.geometry.support_radius(1.0));
+                t3 = Instant::now();
+            }
+            DensityMethod::Summation => {
+                // Positions and smoothing lengths first, then ρ by summation, then the EOS.
+                self.set.rebuild(&self.state.position, &self.current, &self.state.mass, &self.boundaries, half_support);
+                t1 = Instant::now();
+                self.search.update(&self.set.x, &self.set.h, self.geometry.support_radius(1.0));
+                t2 = Instant::now();
+                self.summation_density();
+                self.equation_of_state();
+                self.check_fields()?;
+                self.set.refresh_fields(&self.current);
+                t3 = Instant::now();
+            }
+        }
         let pairs = rates::compute(&self.geometry, &self.search, &self.scheme, &self.set, &mut self.rates);
         self.pair_count += pairs;
         let dt = self
@@ -248,47 +314,70 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
         let t0 = Instant::now();
         let kick = 0.5 * (self.state.previous_dt + dt);
         let rates = &self.rates;
-        self.state
-            .position
+        let x_old = &self.state.position;
+        let current = &self.current;
+        let summation = self.scheme.density == DensityMethod::Summation;
+        // Drift into the spare buffer, which then becomes the state; the old positions
+        // stay as the last good positions.
+        self.previous_positions
             .par_iter_mut()
             .zip(self.state.half.par_iter_mut())
             .enumerate()
             .with_min_len(MIN_CHUNK)
             .for_each(|(i, (x, half))| {
                 let r = &rates[i];
-                half.density += kick * r.density;
+                if summation {
+                    // Re-anchor on the summation density: the half-step value only
+                    // predicts the next smoothing length.
+                    half.density = current[i].density + 0.5 * dt * r.density;
+                } else {
+                    half.density += kick * r.density;
+                }
                 half.specific_energy += kick * r.specific_energy;
                 for k in 0..D {
                     half.velocity[k] += kick * r.acceleration[k];
-                    x[k] += dt * half.velocity[k];
+                    x[k] = x_old[i][k] + dt * half.velocity[k];
                 }
             });
+        std::mem::swap(&mut self.state.position, &mut self.previous_positions);
         std::mem::swap(&mut self.rates, &mut self.state.previous_rates);
+        // This step's fields become the last good ones; the next evaluation writes into
+        // the other buffer.
+        std::mem::swap(&mut self.current, &mut self.previous_fields);
+        self.previous_clock = Some((self.state.time, self.state.step));
         self.state.previous_dt = dt;
         self.state.time = land_on.unwrap_or(self.state.time + dt);
         self.state.step += 1;
         if self.keep_sorted && !self.state.is_sorted_along_x() {
-            self.state.sort_along_x();
+            let perm = self.state.sort_along_x();
+            let old_f = self.previous_fields.clone();
+            let old_x = self.previous_positions.clone();
+            for (k, &p) in perm.iter().enumerate() {
+                self.previous_fields[k] = old_f[p];
+                self.previous_positions[k] = old_x[p];
+            }
         }
         self.evaluated = false;
         self.times.integrate += t0.elapsed().as_secs_f64();
     }
 
-    fn predict_and_equation_of_state(&mut self) {
+    /// Leapfrog predictor to the full step and the smoothing length.
+    fn predict(&mut self) {
         let half_dt = 0.5 * self.state.previous_dt;
-        let time = self.state.time;
         let eta = self.scheme.h_factor;
-        let ParticleState { half, previous_rates, position, mass, material, lighting_time, burn_fraction, .. } =
-            &mut self.state;
-        let (half, previous_rates, position, mass, material, lighting_time) =
-            (&*half, &*previous_rates, &*position, &*mass, &*material, &*lighting_time);
-        let (materials, detonation, geometry) = (&self.materials, &self.detonation, &self.geometry);
+        let law = self.scheme.smoothing_length;
+        let ParticleState {
+            half, previous_rates, position, mass, material, lighting_time, burn_fraction, initial_smoothing_length, ..
+        } = &mut self.state;
+        let (half, previous_rates, position, mass, material, lighting_time, initial_h) =
+            (&*half, &*previous_rates, &*position, &*mass, &*material, &*lighting_time, &*initial_smoothing_length);
+        let _ = (material, lighting_time, burn_fraction);
+        let geometry = &self.geometry;
         self.current
             .par_iter_mut()
-            .zip(burn_fraction.par_iter_mut())
             .enumerate()
             .with_min_len(MIN_CHUNK)
-            .for_each(|(i, (out, burn))| {
+            .for_each(|(i, out)| {
                 let hs = &half[i];
                 let r = &previous_rates[i];
                 let density = hs.density + half_dt * r.density;
@@ -297,21 +386,48 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
                 for k in 0..D {
                     velocity[k] += half_dt * r.acceleration[k];
                 }
-                let h = smoothing_length(geometry, eta, &position[i], mass[i], density);
-                let material = &materials[material[i] as usize];
-                if let (Some(ex), Some(model)) = (&material.explosive, detonation) {
-                    *burn = model.burn_fraction(*burn, time, lighting_time[i], h, density, ex);
-                }
-                let (p, c) = material.eos.pressure_and_sound_speed(density, specific_energy);
-                *out = FullStep {
-                    density,
-                    velocity,
-                    specific_energy,
-                    smoothing_length: h,
-                    pressure: *burn * p,
-                    sound_speed: c,
+                let h = match law {
+                    SmoothingLengthLaw::Constant => initial_h[i],
+                    SmoothingLengthLaw::Density => smoothing_length(geometry, eta, &position[i], mass[i], density),
                 };
+                *out = FullStep { density, velocity, specific_energy, smoothing_length: h, pressure: 0.0, sound_speed: 0.0 };
             });
+    }
+
+    /// Burn fraction (detonation model) and EOS: p = F·p_EOS(ρ, u), c.
+    fn equation_of_state(&mut self) {
+        let time = self.state.time;
+        let ParticleState { material, lighting_time, burn_fraction, .. } = &mut self.state;
+        let (material, lighting_time) = (&*material, &*lighting_time);
+        let (materials, detonation) = (&self.materials, &self.detonation);
+        self.current
+            .par_iter_mut()
+            .zip(burn_fraction.par_iter_mut())
+            .enumerate()
+            .with_min_len(MIN_CHUNK)
+            .for_each(|(i, (out, burn))| {
+                let m = &materials[material[i] as usize];
+                if let (Some(ex), Some(model)) = (&m.explosive, detonation) {
+                    *burn = model.burn_fraction(*burn, time, lighting_time[i], out.smoothing_length, out.density, ex);
+                }
+                let (p, c) = m.eos.pressure_and_sound_speed(out.density, out.specific_energy);
+                out.pressure = *burn * p;
+                out.sound_speed = c;
+            });
+    }
+
+    /// ρ_i = Σ_j m_j W_ij + m_i W_ii over the interaction set.
+    fn summation_density(&mut self) {
+        let (set, search, geometry) = (&self.set, &self.search, &self.geometry);
+        let off = set.first_real;
+        self.current.par_iter_mut().enumerate().with_min_len(MIN_CHUNK).for_each(|(i, out)| {
+            let a = off + i;
+            let mut rho = set.m[a] * geometry.pair_value(&set.x[a], &set.x[a], set.h[a]);
+            search.for_each_neighbour(&set.x, &set.h, a, |b| {
+                rho += set.m[b] * geometry.pair_value(&set.x[a], &set.x[b], 0.5 * (set.h[a] + set.h[b]));
+            });
+            out.density = rho;
+        });
     }
 
     fn failure(&self, i: Option<usize>, quantity: &str, problem: String) -> Failure {

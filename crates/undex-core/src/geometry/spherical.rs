@@ -111,3 +111,71 @@ impl Geometry<1> for Spherical {
         CubicSpline::shape((point[0] - xj[0]).abs() / hj) / hj
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Shell average of W₃ by quadrature: ½ ∫₀^π W₃(√(a² + b² − 2ab cos θ)) sin θ dθ.
+    fn shell_average(a: f64, b: f64, h: f64) -> f64 {
+        let n = 20000;
+        let mut s = 0.0;
+        for k in 0..n {
+            let th = PI * (k as f64 + 0.5) / n as f64;
+            let d = (a * a + b * b - 2.0 * a * b * th.cos()).max(0.0).sqrt();
+            s += w3(d, h) * th.sin();
+        }
+        0.5 * s * PI / n as f64
+    }
+
+    /// Reference: (S1) is the average of the 3D kernel over a shell (Omang et al. 2006).
+    /// Measure: midpoint quadrature over the polar angle. Tolerance 1e-5 relative.
+    #[test]
+    fn kernel_is_the_shell_average_of_the_3d_kernel() {
+        let h = 1.0;
+        for &(a, b) in &[(0.3, 0.5), (1.0, 1.2), (0.2, 1.9), (5.0, 6.1), (0.05, 0.1), (2.0, 2.0)] {
+            let exact = shell_average(a, b, h);
+            let ws = Spherical::kernel(a, b, h);
+            assert!((ws - exact).abs() < 1e-5 * exact.abs().max(1e-3), "a={a} b={b}: {ws} vs {exact}");
+        }
+    }
+
+    /// Reference: definition of the derivative; (S2), (S3) and the self-gradient vs
+    /// central differences of (S1). Tolerance 1e-6 relative.
+    #[test]
+    fn gradients_match_finite_differences() {
+        let h = 0.7;
+        for &(a, b) in &[(0.3, 0.5), (1.0, 1.2), (0.2, 1.3), (5.0, 6.1), (2.0, 2.0)] {
+            let d: f64 = 1e-6;
+            let fa = (Spherical::kernel(a + d, b, h) - Spherical::kernel(a - d, b, h)) / (2.0 * d);
+            let fb = (Spherical::kernel(a, b + d, h) - Spherical::kernel(a, b - d, h)) / (2.0 * d);
+            let (ga, gb) = Spherical::kernel_gradients(a, b, h);
+            let scale = fa.abs().max(fb.abs()).max(1e-3);
+            assert!((fa - ga).abs() < 1e-6 * scale, "∂a at a={a} b={b}: {ga} vs {fa}");
+            assert!((fb - gb).abs() < 1e-6 * scale, "∂b at a={a} b={b}: {gb} vs {fb}");
+        }
+        let a = 0.4;
+        let d: f64 = 1e-6;
+        let fd = (Spherical::kernel(a + d, a, h) - Spherical::kernel(a - d, a, h)) / (2.0 * d);
+        let gs = Spherical.self_gradient(&[a], h)[0];
+        assert!((fd - gs).abs() < 1e-6 * fd.abs(), "self gradient {gs} vs {fd}");
+    }
+
+    /// Reference: a uniform density ρ = 1 represented by shells r_j = (j + ½)Δr with
+    /// masses 4π r_j² ρ Δr and h = 1.5 Δr. Measure: summation density
+    /// ρ_i = Σ_j m_j W_S(r_i, r_j) incl. the self-term, with no ghost particles at the
+    /// centre. Tolerance: 0.5 % at every particle (the shell kernel reproduces the 3D
+    /// sum; the residual is the usual discretisation error of the cubic spline).
+    #[test]
+    fn uniform_density_is_reproduced_up_to_the_centre() {
+        let dr = 0.01;
+        let h = 1.5 * dr;
+        let n = 100;
+        let r: Vec<f64> = (0..n).map(|j| (j as f64 + 0.5) * dr).collect();
+        let m: Vec<f64> = r.iter().map(|&rj| 4.0 * PI * rj * rj * dr).collect();
+        for i in 0..n - 5 {
+            let rho: f64 = (0..n).map(|j| m[j] * Spherical::kernel(r[i], r[j], h)).sum();
+            assert!((rho - 1.0).abs() < 5e-3, "rho at r = {} is {rho}", r[i]);
+        }
+    }
+}

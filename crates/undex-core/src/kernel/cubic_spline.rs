@@ -87,3 +87,78 @@ impl<const D: usize> Kernel<D> for CubicSpline {
         Self::norm::<D>() * inv_h.powi(D as i32 + 1) * Self::shape_derivative(r * inv_h)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kernel::Kernel;
+
+    /// Composite Simpson rule on [a, b] with n (even) intervals.
+    fn simpson(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {
+        let dx = (b - a) / n as f64;
+        let mut s = f(a) + f(b);
+        for k in 1..n {
+            s += if k % 2 == 1 { 4.0 } else { 2.0 } * f(a + k as f64 * dx);
+        }
+        s * dx / 3.0
+    }
+
+    /// Reference: the normalisation ∫ W dV = 1 (seed: "normalization condition").
+    /// Measure: Simpson quadrature over the support in each dimension. Tolerance 1e-10
+    /// (the integrand is a piecewise cubic; Simpson with breakpoints at S = 1 is exact
+    /// up to round-off).
+    #[test]
+    fn normalised_in_1d_2d_3d() {
+        let h = 0.37;
+        let k = CubicSpline;
+        let n = 2000;
+        let one_d = 2.0 * (simpson(|r| Kernel::<1>::value(&k, r, h), 0.0, h, n) + simpson(|r| Kernel::<1>::value(&k, r, h), h, 2.0 * h, n));
+        let two_d = simpson(|r| 2.0 * PI * r * Kernel::<2>::value(&k, r, h), 0.0, h, n)
+            + simpson(|r| 2.0 * PI * r * Kernel::<2>::value(&k, r, h), h, 2.0 * h, n);
+        let three_d = simpson(|r| 4.0 * PI * r * r * Kernel::<3>::value(&k, r, h), 0.0, h, n)
+            + simpson(|r| 4.0 * PI * r * r * Kernel::<3>::value(&k, r, h), h, 2.0 * h, n);
+        for (d, v) in [(1, one_d), (2, two_d), (3, three_d)] {
+            assert!((v - 1.0).abs() < 1e-10, "∫W dV in {d}D = {v}");
+        }
+    }
+
+    /// Reference: compact support λ = 2 (seed) and continuity of W and dW/dr at S = 1.
+    #[test]
+    fn compact_support_and_continuity() {
+        let k = CubicSpline;
+        let h = 1.0;
+        assert_eq!(Kernel::<3>::value(&k, 2.0, h), 0.0);
+        assert_eq!(Kernel::<3>::value(&k, 2.5, h), 0.0);
+        assert_eq!(Kernel::<1>::derivative(&k, 2.0, h), 0.0);
+        let e: f64 = 1e-12;
+        assert!((CubicSpline::shape(1.0 - e) - CubicSpline::shape(1.0 + e)).abs() < 1e-11);
+        assert!((CubicSpline::shape_derivative(1.0 - e) - CubicSpline::shape_derivative(1.0 + e)).abs() < 1e-11);
+        assert!(Kernel::<1>::value(&k, 0.0, h) > 0.0);
+    }
+
+    /// Reference: definition of the derivative. Measure: central difference with step
+    /// 1e-6 h. Tolerance 1e-6 relative to max |dW/dr|.
+    #[test]
+    fn derivative_matches_finite_differences() {
+        let k = CubicSpline;
+        let h = 0.8;
+        let scale = Kernel::<3>::derivative(&k, 2.0 / 3.0 * h, h).abs();
+        for i in 1..40 {
+            let r = 2.0 * h * i as f64 / 40.0;
+            let d: f64 = 1e-6 * h;
+            let fd = (Kernel::<3>::value(&k, r + d, h) - Kernel::<3>::value(&k, r - d, h)) / (2.0 * d);
+            assert!((fd - Kernel::<3>::derivative(&k, r, h)).abs() < 1e-6 * scale, "r = {r}");
+        }
+    }
+
+    /// Reference: I(q) = ∫₀^q q' w(q') dq' by quadrature; I(2) = 7/30.
+    #[test]
+    fn first_moment_matches_quadrature() {
+        for &q in &[0.3f64, 1.0, 1.4, 2.0, 3.0] {
+            let num = simpson(|s| s * CubicSpline::shape(s), 0.0, q.min(1.0), 1000)
+                + if q > 1.0 { simpson(|s| s * CubicSpline::shape(s), 1.0, q.min(2.0), 1000) } else { 0.0 };
+            assert!((CubicSpline::first_moment(q) - num).abs() < 1e-12, "q = {q}");
+        }
+        assert!((CubicSpline::first_moment(2.0) - 7.0 / 30.0).abs() < 1e-15);
+    }
+}

@@ -1,1 +1,16 @@
 //! Exact and empirical reference solutions used by tests, plots and reports.
+//!
+//! * `riemann_ideal_gas`: exact Riemann solver for one ideal gas (Toro ch. 4).
+//! * `riemann_general`: exact Riemann problem between two materials with any EOS
+//!   (the products–water interface of the artificial model).
+//! * `taylor_wave`: planar CJ detonation with its Taylor rarefaction (JWL products).
+//! * `noh`: Noh implosion (planar, cylindrical, spherical).
+//! * `sedov`: Sedov–Taylor point blast.
+//! * `underwater_empirical`: Cole's similitude laws and Penney–Dasgupta for TNT.
+
+pub mod noh;
+pub mod riemann_general;
+pub mod riemann_ideal_gas;
+pub mod sedov;
+pub mod taylor_wave;
+pub mod underwater_empirical;

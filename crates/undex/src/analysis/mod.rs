@@ -1,0 +1,21 @@
+//! Case-specific checks of a finished run against its reference solution. The key
+//! numbers go into summary.json under "key_numbers".
+
+use crate::case::Case;
+use crate::checkpoint::RunRecord;
+use serde_json::Value;
+use std::path::Path;
+
+pub mod profiles;
+pub mod sod;
+
+use crate::case::schema::AnalysisKind;
+
+/// Analyse a completed run; `None` when the case asks for no analysis.
+pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Option<Value>, String> {
+    let Some(spec) = &case.spec.analysis else { return Ok(None) };
+    match spec.kind {
+        AnalysisKind::Sod => sod::analyse(case, dir, record).map(Some),
+        other => Err(format!("analysis {other:?} is not available yet")),
+    }
+}

@@ -1,0 +1,450 @@
+//! The case file: a TOML document, SI units throughout (the unit is in every key name:
+//! `_m`, `_s`, `_kg_m3`, `_pa`, `_j_kg`, `_m_s`). Unknown keys are rejected so that a
+//! typo cannot silently fall back to a default. Enumerations are strings.
+//!
+//! See `cases/*/*/case.toml` for commented examples and `docs/case-files.md` for every key.
+
+use serde::Deserialize;
+use std::collections::BTreeMap;
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CaseFile {
+    pub case: CaseInfo,
+    pub time: TimeControl,
+    #[serde(default)]
+    pub scheme: SchemeSection,
+    /// Materials defined in the case itself, by name (they take precedence over the
+    /// built-in library in `data/materials/`).
+    #[serde(default)]
+    pub materials: BTreeMap<String, MaterialSpec>,
+    #[serde(default, rename = "region")]
+    pub regions: Vec<RegionSpec>,
+    #[serde(default, rename = "boundary")]
+    pub boundaries: Vec<BoundarySpec>,
+    #[serde(default, rename = "gauge")]
+    pub gauges: Vec<GaugeSpec>,
+    pub detonation: Option<DetonationSpec>,
+    #[serde(default)]
+    pub domain: DomainSpec,
+    #[serde(default)]
+    pub output: OutputSpec,
+    pub analysis: Option<AnalysisSpec>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CaseInfo {
+    /// Short identifier, used for the default output directory.
+    pub name: String,
+    /// One-line human title (figures, report).
+    pub title: Option<String>,
+    pub description: Option<String>,
+    /// Spatial dimension of the particle set (1; 2 and 3 come later).
+    pub dimension: u32,
+    /// "planar" or "spherical" (1D spherical symmetry).
+    #[serde(default = "default_geometry")]
+    pub geometry: GeometryKind,
+}
+
+fn default_geometry() -> GeometryKind {
+    GeometryKind::Planar
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GeometryKind {
+    Planar,
+    Spherical,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TimeControl {
+    /// End of the simulation [s].
+    pub end_s: f64,
+    /// Times at which profiles and snapshots are written [s] (t = 0 is always written).
+    #[serde(default)]
+    pub output_times_s: Vec<f64>,
+    /// Alternatively, a fixed interval between outputs [s].
+    pub output_interval_s: Option<f64>,
+    /// Safety limit on the number of steps.
+    #[serde(default = "default_max_steps")]
+    pub max_steps: u64,
+}
+
+fn default_max_steps() -> u64 {
+    100_000_000
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SchemeSection {
+    /// η in h = η (m/ρ)^(1/D); the seed's 1.5.
+    #[serde(default = "default_h_factor")]
+    pub h_factor: f64,
+    /// Courant number ξ; the seed's 0.3.
+    #[serde(default = "default_cfl")]
+    pub cfl: f64,
+    /// A time step below this stops the run as failed [s].
+    #[serde(default = "default_min_dt")]
+    pub min_time_step_s: f64,
+    /// "continuity" (the seed's) or "summation".
+    #[serde(default = "default_density")]
+    pub density: DensityKind,
+    /// "variable" (h = h_factor · (m/ρ)^(1/D), the default) or "constant" (h fixed at
+    /// its initial value).
+    #[serde(default = "default_h_law")]
+    pub smoothing_length: SmoothingLengthKind,
+    /// Initial smoothing length of every particle [m] (default: h_factor × spacing).
+    pub initial_smoothing_length_m: Option<f64>,
+    #[serde(default)]
+    pub viscosity: ViscositySpec,
+    #[serde(default)]
+    pub conduction: ConductionSpec,
+}
+
+impl Default for SchemeSection {
+    fn default() -> Self {
+        SchemeSection {
+            h_factor: default_h_factor(),
+            cfl: default_cfl(),
+            min_time_step_s: default_min_dt(),
+            density: default_density(),
+            smoothing_length: default_h_law(),
+            initial_smoothing_length_m: None,
+            viscosity: ViscositySpec::default(),
+            conduction: ConductionSpec::default(),
+        }
+    }
+}
+
+fn default_h_factor() -> f64 {
+    1.5
+}
+fn default_cfl() -> f64 {
+    0.3
+}
+fn default_min_dt() -> f64 {
+    1e-15
+}
+fn default_density() -> DensityKind {
+    DensityKind::Continuity
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DensityKind {
+    Continuity,
+    Summation,
+}
+
+fn default_h_law() -> SmoothingLengthKind {
+    SmoothingLengthKind::Variable
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SmoothingLengthKind {
+    Variable,
+    Constant,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ViscositySpec {
+    /// "monaghan" (the seed's).
+    #[serde(default = "default_viscosity_model")]
+    pub model: ViscosityModel,
+    #[serde(default = "default_alpha")]
+    pub alpha: f64,
+    #[serde(default = "default_beta")]
+    pub beta: f64,
+    #[serde(default = "default_eta")]
+    pub eta_factor: f64,
+}
+
+impl Default for ViscositySpec {
+    fn default() -> Self {
+        ViscositySpec {
+            model: default_viscosity_model(),
+            alpha: default_alpha(),
+            beta: default_beta(),
+            eta_factor: default_eta(),
+        }
+    }
+}
+
+fn default_viscosity_model() -> ViscosityModel {
+    ViscosityModel::Monaghan
+}
+fn default_alpha() -> f64 {
+    1.0
+}
+fn default_beta() -> f64 {
+    10.0
+}
+fn default_eta() -> f64 {
+    0.1
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ViscosityModel {
+    Monaghan,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ConductionSpec {
+    /// "none" (the seed's) or "price2008".
+    #[serde(default = "default_conduction_model")]
+    pub model: ConductionModel,
+    #[serde(default = "default_alpha_u")]
+    pub alpha_u: f64,
+}
+
+impl Default for ConductionSpec {
+    fn default() -> Self {
+        ConductionSpec { model: default_conduction_model(), alpha_u: default_alpha_u() }
+    }
+}
+
+fn default_conduction_model() -> ConductionModel {
+    ConductionModel::None
+}
+fn default_alpha_u() -> f64 {
+    1.0
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ConductionModel {
+    None,
+    Price2008,
+}
+
+/// A material: an EOS and its parameters, plus detonation data for explosives. The same
+/// format as the files in `data/materials/`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialSpec {
+    pub name: Option<String>,
+    pub description: Option<String>,
+    /// Where the numbers come from.
+    pub source: Option<String>,
+    /// "ideal_gas", "jwl" or "water_polynomial".
+    pub eos: EosKind,
+    pub parameters: BTreeMap<String, f64>,
+    pub explosive: Option<ExplosiveSpec>,
+    pub notes: Option<String>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EosKind {
+    IdealGas,
+    Jwl,
+    WaterPolynomial,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExplosiveSpec {
+    pub detonation_velocity_m_s: f64,
+    pub specific_energy_j_kg: f64,
+}
+
+/// A 1D region [x_min_m, x_max_m] filled with one material in one state.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RegionSpec {
+    pub name: Option<String>,
+    /// A material name: a `[materials.NAME]` table of this case, or a built-in one.
+    pub material: String,
+    pub x_min_m: f64,
+    pub x_max_m: f64,
+    /// Initial density [kg/m³]; defaults to the material's reference density.
+    pub density_kg_m3: Option<f64>,
+    /// Initial pressure [Pa] (converted to specific energy by the EOS) …
+    pub pressure_pa: Option<f64>,
+    /// … or initial specific internal energy [J/kg]. Explosives default to E0,
+    /// water to zero pressure.
+    pub specific_energy_j_kg: Option<f64>,
+    #[serde(default)]
+    pub velocity_m_s: f64,
+    /// Uniform spacing with this many particles …
+    pub particles: Option<u64>,
+    /// … or uniform spacing of about this size [m] …
+    pub spacing_m: Option<f64>,
+    /// … or spacing growing geometrically away from one end.
+    pub grading: Option<GradingSpec>,
+}
+
+/// Geometric grading: Δx_k = min(first_spacing_m · growth^k, max_spacing_m), k = 0, 1, …
+/// from the `from` end of the region; the widths are then scaled by a common factor
+/// (≤ one spacing in total) so they tile the region exactly.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GradingSpec {
+    pub first_spacing_m: f64,
+    pub growth: f64,
+    pub max_spacing_m: f64,
+    /// "min" (grow towards x_max) or "max".
+    #[serde(default = "default_from")]
+    pub from: Side,
+}
+
+fn default_from() -> Side {
+    Side::Min
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Side {
+    Min,
+    Max,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoundarySpec {
+    /// "symmetry" (mirror particles: the seed's symmetric condition, a rigid
+    /// frictionless wall) or "free".
+    pub kind: BoundaryKind,
+    /// Which end of the particle set: "min" or "max".
+    pub side: Side,
+    /// Position of the plane [m]; defaults to that end of the regions.
+    pub position_m: Option<f64>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BoundaryKind {
+    Symmetry,
+    Free,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GaugeSpec {
+    pub name: String,
+    /// Fixed (Eulerian) position of the gauge [m].
+    pub position_m: f64,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DetonationSpec {
+    /// "real" (programmed burn) or "artificial" (constant volume).
+    pub model: DetonationKind,
+    /// Burn rule of the real model: "instant", "ramp" or "ramp_beta".
+    #[serde(default = "default_burn")]
+    pub burn: BurnKind,
+    /// k of the ramp: the front spreads over k smoothing lengths.
+    #[serde(default = "default_ramp_width")]
+    pub ramp_width: f64,
+    /// Initiation points/planes of the real model.
+    #[serde(default)]
+    pub initiation: Vec<InitiationSpec>,
+    /// Overrides the explosive's detonation velocity [m/s].
+    pub velocity_m_s: Option<f64>,
+}
+
+fn default_burn() -> BurnKind {
+    BurnKind::Instant
+}
+fn default_ramp_width() -> f64 {
+    1.5
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DetonationKind {
+    Real,
+    Artificial,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BurnKind {
+    Instant,
+    Ramp,
+    RampBeta,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitiationSpec {
+    /// "point" or "plane" (in 1D they coincide).
+    pub kind: InitiationKind,
+    pub position_m: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum InitiationKind {
+    Point,
+    Plane,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DomainSpec {
+    /// Bounds a particle may not leave [m] (default: the regions, plus their length on
+    /// free ends).
+    pub x_min_m: Option<f64>,
+    pub x_max_m: Option<f64>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// Write profile CSVs at the output times.
+    #[serde(default = "yes")]
+    pub profiles: bool,
+    /// Write ParaView snapshots at the output times.
+    #[serde(default = "yes")]
+    pub snapshots: bool,
+    /// Interval between rows of gauges.csv [s] (0: every step). Peak analysis always
+    /// uses every step.
+    pub gauge_interval_s: Option<f64>,
+    /// Named figure sets to draw: "profiles", "gauges", "exact" (case-specific exact
+    /// solution overlay), "peak_pressure".
+    #[serde(default)]
+    pub figures: Vec<String>,
+}
+
+impl Default for OutputSpec {
+    fn default() -> Self {
+        OutputSpec { profiles: true, snapshots: true, gauge_interval_s: None, figures: Vec::new() }
+    }
+}
+
+fn yes() -> bool {
+    true
+}
+
+/// Case-specific post-processing against its reference.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AnalysisSpec {
+    /// "sod", "slab_detonation", "underwater", "noh", "sedov".
+    pub kind: AnalysisKind,
+    /// Charge size a [m] (slab length or sphere radius) for R/a, when not implied.
+    pub charge_size_m: Option<f64>,
+    /// Charge mass W [kg] for the empirical laws (sphere).
+    pub charge_mass_kg: Option<f64>,
+    /// Sedov: blast energy [J].
+    pub blast_energy_j: Option<f64>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AnalysisKind {
+    Sod,
+    SlabDetonation,
+    Underwater,
+    Noh,
+    Sedov,
+}

@@ -1,0 +1,97 @@
+//! CSV files: profiles along the particle set and gauge histories. SI units, given in
+//! every column name. Numbers are written in Rust's shortest round-trip notation, so a
+//! value read back is bit-identical to the one computed.
+
+use std::io::{self, Write};
+
+/// Columns of a profile file, in order.
+pub const PROFILE_COLUMNS: &[&str] = &[
+    "x_m",
+    "density_kg_m3",
+    "velocity_m_s",
+    "pressure_pa",
+    "specific_energy_j_kg",
+    "smoothing_length_m",
+    "sound_speed_m_s",
+    "burn_fraction",
+    "material",
+    "id",
+];
+
+/// One row of a profile.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ProfileRow<'a> {
+    pub x: f64,
+    pub density: f64,
+    pub velocity: f64,
+    pub pressure: f64,
+    pub specific_energy: f64,
+    pub smoothing_length: f64,
+    pub sound_speed: f64,
+    pub burn_fraction: f64,
+    pub material: &'a str,
+    pub id: u32,
+}
+
+/// Write a profile (rows in the order given; callers pass them sorted by position).
+pub fn write_profile<'a>(w: &mut dyn Write, rows: impl Iterator<Item = ProfileRow<'a>>) -> io::Result<()> {
+    writeln!(w, "{}", PROFILE_COLUMNS.join(","))?;
+    for r in rows {
+        writeln!(
+            w,
+            "{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{},{}",
+            r.x, r.density, r.velocity, r.pressure, r.specific_energy, r.smoothing_length, r.sound_speed, r.burn_fraction, r.material, r.id
+        )?;
+    }
+    Ok(())
+}
+
+/// Write gauge histories: `time_s` then one `<name>_pa` column per gauge, keeping rows
+/// at least `interval` apart (0 keeps every sample; the last sample is always kept).
+pub fn write_gauges(w: &mut dyn Write, names: &[String], time: &[f64], pressure: &[Vec<f64>], interval: f64) -> io::Result<()> {
+    write!(w, "time_s")?;
+    for n in names {
+        write!(w, ",{}_pa", n.replace(',', "_"))?;
+    }
+    writeln!(w)?;
+    let mut next = f64::NEG_INFINITY;
+    for (k, &t) in time.iter().enumerate() {
+        if t < next && k + 1 != time.len() {
+            continue;
+        }
+        next = t + interval;
+        write!(w, "{t:e}")?;
+        for p in pressure {
+            write!(w, ",{:e}", p[k])?;
+        }
+        writeln!(w)?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_round_trip_exactly() {
+        let mut out = Vec::new();
+        let v = 0.1 + 0.2;
+        write_gauges(&mut out, &["g".into()], &[0.0, 1e-7], &[vec![v, -3.5e9]], 0.0).unwrap();
+        let text = String::from_utf8(out).unwrap();
+        let line = text.lines().nth(1).unwrap();
+        let parsed: f64 = line.split(',').nth(1).unwrap().parse().unwrap();
+        assert_eq!(parsed.to_bits(), v.to_bits());
+        assert!(text.starts_with("time_s,g_pa\n"));
+    }
+
+    #[test]
+    fn gauge_rows_are_decimated_but_keep_the_last() {
+        let mut out = Vec::new();
+        let t: Vec<f64> = (0..10).map(|k| k as f64).collect();
+        write_gauges(&mut out, &["a".into()], &t, &[t.clone()], 4.0).unwrap();
+        let rows: Vec<&str> = std::str::from_utf8(&out).unwrap().lines().skip(1).collect();
+        let times: Vec<f64> = rows.iter().map(|r| r.split(',').next().unwrap().parse().unwrap()).collect();
+        assert_eq!(times, vec![0.0, 4.0, 8.0, 9.0]);
+    }
+}

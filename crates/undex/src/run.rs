@@ -1,0 +1,500 @@
+//! Running a case: the time loop, outputs at the requested times, gauges every step,
+//! checkpoints, interruption, failure diagnostics, and the summary.
+//!
+//! Output directory layout:
+//!   case.toml               the case as run (after --set overrides)
+//!   profiles/profile_NNNN.csv
+//!   snapshots/particles_NNNN.vtp, snapshots/particles.pvd   (ParaView)
+//!   gauges.csv              pressure histories at the gauges
+//!   figures/*.png           when the case asks for figures
+//!   checkpoint/checkpoint.bin   with --checkpoint-every, on interruption or failure
+//!   summary.json            written last
+
+use crate::case::Case;
+use crate::checkpoint::{Checkpoint, RunRecord};
+use crate::output::csv::{write_gauges, write_profile, ProfileRow};
+use crate::output::vtk::{write_pvd, write_vtp, PointData, Values};
+use crate::output::{write_atomic, write_atomic_with};
+use crate::progress::Progress;
+use serde_json::{json, Value};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Arc;
+use std::time::Instant;
+use undex_core::diagnostics::{Failure, Totals};
+use undex_core::geometry::{Geometry, Planar, Spherical};
+use undex_core::kernel::CubicSpline;
+use undex_core::neighbours::SortedSweep;
+use undex_core::particles::{FullStep, ParticleState};
+use undex_core::{Field, Simulation};
+
+/// When to write checkpoints.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum CheckpointEvery {
+    Steps(u64),
+    SimulatedTime(f64),
+}
+
+impl std::str::FromStr for CheckpointEvery {
+    type Err = String;
+    /// "500" = every 500 steps; "2e-6s" = every 2 µs of simulated time.
+    fn from_str(s: &str) -> Result<Self, String> {
+        let s = s.trim();
+        if let Some(t) = s.strip_suffix('s') {
+            let t: f64 = t.trim().parse().map_err(|_| format!("`{s}`: expected a number of steps (500) or a simulated time in seconds (2e-6s)"))?;
+            if !(t.is_finite() && t > 0.0) {
+                return Err(format!("`{s}`: the interval must be a positive time"));
+            }
+            Ok(CheckpointEvery::SimulatedTime(t))
+        } else {
+            let n: u64 = s.parse().map_err(|_| format!("`{s}`: expected a number of steps (500) or a simulated time in seconds (2e-6s)"))?;
+            if n == 0 {
+                return Err("the checkpoint interval must be at least 1 step".to_string());
+            }
+            Ok(CheckpointEvery::Steps(n))
+        }
+    }
+}
+
+/// Signal state shared with the signal handlers: 0 = none, else the signal number.
+pub type InterruptFlag = Arc<AtomicUsize>;
+
+/// Options of one run.
+#[derive(Clone, Debug)]
+pub struct RunOptions {
+    pub out_dir: PathBuf,
+    pub threads: Option<usize>,
+    pub checkpoint_every: Option<CheckpointEvery>,
+    pub show_progress: bool,
+    pub draw_figures: bool,
+    pub interrupt: Option<InterruptFlag>,
+    /// Label of the progress bar.
+    pub label: String,
+}
+
+/// How a run ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RunStatus {
+    Completed,
+    /// Stopped by a signal (its number).
+    Interrupted(usize),
+    Failed(Failure),
+}
+
+impl RunStatus {
+    pub fn name(&self) -> &'static str {
+        match self {
+            RunStatus::Completed => "completed",
+            RunStatus::Interrupted(_) => "interrupted",
+            RunStatus::Failed(_) => "failed",
+        }
+    }
+}
+
+/// Result of a run: its status and the summary written to summary.json.
+#[derive(Clone, Debug)]
+pub struct RunOutcome {
+    pub status: RunStatus,
+    pub summary: Value,
+    pub out_dir: PathBuf,
+}
+
+/// Errors that are not the simulation's: files that cannot be written, etc.
+#[derive(Debug)]
+pub struct RunError(pub String);
+
+impl std::fmt::Display for RunError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl From<std::io::Error> for RunError {
+    fn from(e: std::io::Error) -> Self {
+        RunError(e.to_string())
+    }
+}
+
+/// Run a case from t = 0 into a prepared (empty) output directory.
+pub fn run_case(case: &Case, opts: &RunOptions) -> Result<RunOutcome, RunError> {
+    write_atomic(&opts.out_dir.join("case.toml"), case.text.as_bytes())?;
+    dispatch(case, opts, None)
+}
+
+/// Continue a run from its checkpoint.
+pub fn resume_case(case: &Case, opts: &RunOptions, checkpoint: Checkpoint) -> Result<RunOutcome, RunError> {
+    dispatch(case, opts, Some(checkpoint))
+}
+
+fn dispatch(case: &Case, opts: &RunOptions, checkpoint: Option<Checkpoint>) -> Result<RunOutcome, RunError> {
+    let work = || match case.geometry() {
+        crate::case::schema::GeometryKind::Planar => run_with(case, opts, Planar::<1, _>::new(CubicSpline), checkpoint),
+        crate::case::schema::GeometryKind::Spherical => run_with(case, opts, Spherical, checkpoint),
+    };
+    match opts.threads {
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .map_err(|e| RunError(format!("cannot start {n} threads: {e}")))?
+            .install(work),
+        None => work(),
+    }
+}
+
+fn totals_vec(t: &Totals) -> Vec<f64> {
+    vec![t.mass, t.momentum[0], t.kinetic_energy, t.internal_energy]
+}
+
+fn totals_json(v: &[f64]) -> Value {
+    json!({
+        "mass_kg": v[0],
+        "momentum_kg_m_s": v[1],
+        "kinetic_energy_j": v[2],
+        "internal_energy_j": v[3],
+        "total_energy_j": v[2] + v[3],
+    })
+}
+
+struct Writer<'a> {
+    case: &'a Case,
+    dir: &'a Path,
+}
+
+impl Writer<'_> {
+    fn profile(&self, name: &str, positions: &[[f64; 1]], fields: &[FullStep<1>], state: &ParticleState<1>) -> std::io::Result<String> {
+        let rel = format!("profiles/{name}.csv");
+        let mats = &self.case.materials;
+        write_atomic_with(&self.dir.join(&rel), |w| {
+            write_profile(
+                w,
+                (0..positions.len()).map(|i| ProfileRow {
+                    x: positions[i][0],
+                    density: fields[i].density,
+                    velocity: fields[i].velocity[0],
+                    pressure: fields[i].pressure,
+                    specific_energy: fields[i].specific_energy,
+                    smoothing_length: fields[i].smoothing_length,
+                    sound_speed: fields[i].sound_speed,
+                    burn_fraction: state.burn_fraction[i],
+                    material: mats[state.material[i] as usize].name.as_str(),
+                    id: state.id[i],
+                }),
+            )
+        })?;
+        Ok(rel)
+    }
+
+    fn snapshot(&self, name: &str, positions: &[[f64; 1]], fields: &[FullStep<1>], state: &ParticleState<1>) -> std::io::Result<String> {
+        let rel = format!("snapshots/{name}.vtp");
+        let points: Vec<[f64; 3]> = positions.iter().map(|x| [x[0], 0.0, 0.0]).collect();
+        let col = |f: fn(&FullStep<1>) -> f64| fields.iter().map(f).collect::<Vec<f64>>();
+        let density = col(|s| s.density);
+        let pressure = col(|s| s.pressure);
+        let energy = col(|s| s.specific_energy);
+        let h = col(|s| s.smoothing_length);
+        let c = col(|s| s.sound_speed);
+        let velocity: Vec<[f64; 3]> = fields.iter().map(|s| [s.velocity[0], 0.0, 0.0]).collect();
+        let material: Vec<i32> = state.material.iter().map(|&m| m as i32).collect();
+        let id: Vec<i32> = state.id.iter().map(|&m| m as i32).collect();
+        let data = [
+            PointData { name: "density_kg_m3", values: Values::Scalar(&density) },
+            PointData { name: "velocity_m_s", values: Values::Vector3(&velocity) },
+            PointData { name: "pressure_pa", values: Values::Scalar(&pressure) },
+            PointData { name: "specific_energy_j_kg", values: Values::Scalar(&energy) },
+            PointData { name: "smoothing_length_m", values: Values::Scalar(&h) },
+            PointData { name: "sound_speed_m_s", values: Values::Scalar(&c) },
+            PointData { name: "burn_fraction", values: Values::Scalar(&state.burn_fraction) },
+            PointData { name: "material", values: Values::Int(&material) },
+            PointData { name: "id", values: Values::Int(&id) },
+        ];
+        write_atomic_with(&self.dir.join(&rel), |w| write_vtp(w, &points, &data))?;
+        Ok(rel)
+    }
+
+    fn collection(&self, snapshots: &[(f64, String)]) -> std::io::Result<()> {
+        let entries: Vec<(f64, &str)> =
+            snapshots.iter().map(|(t, p)| (*t, p.strip_prefix("snapshots/").unwrap_or(p))).collect();
+        write_atomic_with(&self.dir.join("snapshots/particles.pvd"), |w| write_pvd(w, &entries))
+    }
+
+    fn gauges(&self, record: &RunRecord) -> std::io::Result<()> {
+        let names: Vec<String> = self.case.gauges.iter().map(|g| g.name.clone()).collect();
+        let interval = self.case.spec.output.gauge_interval_s.unwrap_or(self.case.end_time() / 5000.0);
+        write_atomic_with(&self.dir.join("gauges.csv"), |w| {
+            write_gauges(w, &names, &record.gauge_time, &record.gauge_pressure, interval)
+        })
+    }
+
+    /// Write the checkpoint; `wall_time` is this segment's wall time so far [s].
+    fn checkpoint(&self, state: &ParticleState<1>, record: &RunRecord, draw_figures: bool, wall_time: f64) -> std::io::Result<String> {
+        std::fs::create_dir_all(self.dir.join("checkpoint"))?;
+        let rel = "checkpoint/checkpoint.bin".to_string();
+        let mut c = Checkpoint::new(&self.case.path, &self.case.text, draw_figures, state, record);
+        c.record.wall_time_before += wall_time;
+        write_atomic(&self.dir.join(&rel), &c.to_bytes())?;
+        Ok(rel)
+    }
+}
+
+fn peak_memory_bytes() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = text.lines().find(|l| l.starts_with("VmHWM:"))?;
+    Some(line.split_whitespace().nth(1)?.parse::<u64>().ok()? * 1024)
+}
+
+fn run_with<G: Geometry<1>>(case: &Case, opts: &RunOptions, geometry: G, checkpoint: Option<Checkpoint>) -> Result<RunOutcome, RunError> {
+    let wall = Instant::now();
+    let dir = opts.out_dir.as_path();
+    std::fs::create_dir_all(dir.join("profiles"))?;
+    std::fs::create_dir_all(dir.join("snapshots"))?;
+    let writer = Writer { case, dir };
+    let out = &case.spec.output;
+
+    let (state, mut record, fresh) = match checkpoint {
+        Some(c) => {
+            let s = c.state();
+            (s, c.record, false)
+        }
+        None => (
+            ParticleState::new(&case.particles),
+            RunRecord { gauge_pressure: vec![Vec::new(); case.gauges.len()], ..Default::default() },
+            true,
+        ),
+    };
+    let start_step = state.step;
+    let mut sim = Simulation::new(
+        geometry,
+        SortedSweep::default(),
+        case.scheme.clone(),
+        case.materials.clone(),
+        case.detonation.clone(),
+        case.boundaries.clone(),
+        Some(case.bounds),
+        state,
+        fresh,
+    );
+    let end = case.end_time();
+    let times = &case.output_times;
+    let tol = 1e-12 * end;
+    let mut progress = Progress::new(&opts.label, sim.time(), end, opts.show_progress);
+    let mut last_checkpoint = (sim.step(), sim.time());
+    let mut checkpoint_path = None;
+    let mut dt_min = f64::INFINITY;
+    let mut dt_max: f64 = 0.0;
+
+    let status = loop {
+        let dt_stable = match sim.evaluate() {
+            Ok(dt) => dt,
+            Err(f) => break RunStatus::Failed(f),
+        };
+        if fresh && sim.step() == 0 {
+            record.initial_totals = totals_vec(&sim.totals());
+        }
+        // gauges, every step
+        let tg = Instant::now();
+        record.gauge_time.push(sim.time());
+        for (k, g) in case.gauges.iter().enumerate() {
+            record.gauge_pressure[k].push(sim.interpolate(&[g.position], Field::Pressure).unwrap_or(f64::NAN));
+        }
+        sim.add_gauge_time(tg.elapsed().as_secs_f64());
+        // outputs at the requested times
+        while record.next_output < times.len() && sim.time() >= times[record.next_output] - tol {
+            let k = record.next_output;
+            let t = times[k];
+            let name = format!("profile_{k:04}");
+            let (x, f, st) = (&sim.state.position, sim.current(), &sim.state);
+            if out.profiles {
+                record.profiles.push((t, writer.profile(&name, x, f, st)?));
+            }
+            if out.snapshots {
+                record.snapshots.push((t, writer.snapshot(&format!("particles_{k:04}"), x, f, st)?));
+                writer.collection(&record.snapshots)?;
+            }
+            record.next_output += 1;
+        }
+        if sim.time() >= end - tol {
+            break RunStatus::Completed;
+        }
+        if sim.step() >= case.spec.time.max_steps {
+            break RunStatus::Failed(Failure {
+                quantity: "step count".to_string(),
+                problem: format!("reached time.max_steps = {} before the end time", case.spec.time.max_steps),
+                particle: None,
+                step: sim.step(),
+                time: sim.time(),
+            });
+        }
+        let target = times.get(record.next_output).copied().unwrap_or(end).min(end);
+        let remaining = target - sim.time();
+        let (dt, land) = if dt_stable >= remaining {
+            (remaining, Some(target))
+        } else if dt_stable > 0.5 * remaining {
+            // two equal steps rather than one full and one sliver
+            (0.5 * remaining, None)
+        } else {
+            (dt_stable, None)
+        };
+        dt_min = dt_min.min(dt);
+        dt_max = dt_max.max(dt);
+        sim.advance(dt, land);
+        progress.update(sim.time(), sim.step(), dt);
+
+        if let Some(flag) = &opts.interrupt {
+            let sig = flag.load(Ordering::SeqCst);
+            if sig != 0 {
+                break RunStatus::Interrupted(sig);
+            }
+        }
+        if let Some(every) = opts.checkpoint_every {
+            let due = match every {
+                CheckpointEvery::Steps(n) => sim.step() - last_checkpoint.0 >= n,
+                CheckpointEvery::SimulatedTime(t) => sim.time() - last_checkpoint.1 >= t,
+            };
+            if due {
+                checkpoint_path = Some(writer.checkpoint(&sim.state, &record, opts.draw_figures, wall.elapsed().as_secs_f64())?);
+                last_checkpoint = (sim.step(), sim.time());
+            }
+        }
+    };
+    progress.finish();
+
+    // --- what happened
+    let mut failure_json = Value::Null;
+    let mut last_good_json = Value::Null;
+    match &status {
+        RunStatus::Completed => {}
+        RunStatus::Interrupted(_) => {
+            checkpoint_path = Some(writer.checkpoint(&sim.state, &record, opts.draw_figures, wall.elapsed().as_secs_f64())?);
+        }
+        RunStatus::Failed(f) => {
+            // The persistent state is still that of the start of the failing step.
+            checkpoint_path = Some(writer.checkpoint(&sim.state, &record, opts.draw_figures, wall.elapsed().as_secs_f64())?);
+            if let Some((x, fields, t, step)) = sim.last_good() {
+                let snap = writer.snapshot("last_good", x, fields, &sim.state)?;
+                let prof = writer.profile("last_good", x, fields, &sim.state)?;
+                last_good_json = json!({ "time_s": t, "step": step, "snapshot": snap, "profile": prof });
+            }
+            failure_json = json!({
+                "message": f.to_string(),
+                "quantity": f.quantity,
+                "problem": f.problem,
+                "step": f.step,
+                "time_s": f.time,
+                "particle": f.particle.as_ref().map(|p| json!({
+                    "index": p.index, "id": p.id, "material": p.material, "position_m": p.position,
+                })),
+            });
+        }
+    }
+    writer.gauges(&record)?;
+
+    // --- summary
+    let wall_time = record.wall_time_before + wall.elapsed().as_secs_f64();
+    let steps = sim.step();
+    let n = sim.len();
+    let final_totals = match status {
+        RunStatus::Completed | RunStatus::Interrupted(_) => sim.evaluate().ok().map(|_| totals_vec(&sim.totals())),
+        RunStatus::Failed(_) => None,
+    };
+    let initial = record.initial_totals.clone();
+    let conservation = match (&final_totals, initial.len()) {
+        (Some(fin), 4) => {
+            let e0 = initial[2] + initial[3];
+            let e1 = fin[2] + fin[3];
+            json!({
+                "initial": totals_json(&initial),
+                "final": totals_json(fin),
+                "relative_mass_change": (fin[0] - initial[0]) / initial[0],
+                "relative_energy_change": (e1 - e0) / e0.abs().max(f64::MIN_POSITIVE),
+                "momentum_change_kg_m_s": fin[1] - initial[1],
+            })
+        }
+        _ => Value::Null,
+    };
+    let phase = sim.phase_times();
+    let segment_steps = steps - start_step;
+    let segment_time = wall.elapsed().as_secs_f64();
+    let gauges: Vec<Value> = case
+        .gauges
+        .iter()
+        .enumerate()
+        .map(|(k, g)| {
+            let p = &record.gauge_pressure[k];
+            let (mut peak, mut peak_t) = (f64::NEG_INFINITY, f64::NAN);
+            for (j, &v) in p.iter().enumerate() {
+                if v > peak {
+                    peak = v;
+                    peak_t = record.gauge_time[j];
+                }
+            }
+            json!({ "name": g.name, "position_m": g.position, "peak_pressure_pa": finite_or_null(peak), "peak_time_s": finite_or_null(peak_t) })
+        })
+        .collect();
+    let mut summary = json!({
+        "undex_version": env!("CARGO_PKG_VERSION"),
+        "case": {
+            "name": case.name(),
+            "title": case.spec.case.title,
+            "file": case.path.display().to_string(),
+            "geometry": format!("{:?}", case.geometry()).to_lowercase(),
+            "detonation_model": case.spec.detonation.as_ref().map(|d| format!("{:?}", d.model).to_lowercase()),
+        },
+        "status": status.name(),
+        "failure": failure_json,
+        "last_good": last_good_json,
+        "checkpoint": checkpoint_path,
+        "particles": n,
+        "steps": steps,
+        "end_time_s": end,
+        "final_time_s": sim.time(),
+        "time_step_s": { "min": finite_or_null(dt_min), "max": finite_or_null(dt_max) },
+        "conservation": conservation,
+        "profiles": record.profiles.iter().map(|(t, p)| json!({"time_s": t, "path": p})).collect::<Vec<_>>(),
+        "snapshots": {
+            "collection": if out.snapshots { json!("snapshots/particles.pvd") } else { Value::Null },
+            "files": record.snapshots.iter().map(|(t, p)| json!({"time_s": t, "path": p})).collect::<Vec<_>>(),
+        },
+        "gauges_csv": "gauges.csv",
+        "gauges": gauges,
+        "performance": {
+            "wall_time_s": wall_time,
+            "threads": rayon::current_num_threads(),
+            "particle_steps_per_s": (n as f64 * segment_steps as f64) / segment_time.max(1e-9),
+            "pair_interactions_per_s": sim.pair_interactions() as f64 / segment_time.max(1e-9),
+            "phase_times_s": {
+                "predict_eos": phase.predict_eos,
+                "boundaries": phase.boundaries,
+                "neighbours": phase.neighbours,
+                "rates": phase.rates,
+                "integrate": phase.integrate,
+                "gauges": phase.gauges,
+                "outputs_and_rest": (segment_time - phase.total()).max(0.0),
+            },
+            "peak_memory_bytes": peak_memory_bytes(),
+        },
+        "machine": crate::machine::describe(),
+    });
+    if status == RunStatus::Completed {
+        match crate::analysis::analyse(case, dir, &record) {
+            Ok(Some(k)) => summary["key_numbers"] = k,
+            Ok(None) => {}
+            Err(e) => summary["key_numbers"] = json!({ "error": e }),
+        }
+        if opts.draw_figures && !out.figures.is_empty() {
+            match crate::figures::case_figures(case, dir, &record, &summary) {
+                Ok(files) => summary["figures"] = json!(files),
+                Err(e) => summary["figures"] = json!({ "error": e }),
+            }
+        }
+    }
+    write_atomic(&dir.join("summary.json"), serde_json::to_string_pretty(&summary).expect("json").as_bytes())?;
+    Ok(RunOutcome { status, summary, out_dir: dir.to_path_buf() })
+}
+
+fn finite_or_null(v: f64) -> Value {
+    if v.is_finite() {
+        json!(v)
+    } else {
+        Value::Null
+    }
+}
