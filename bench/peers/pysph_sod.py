@@ -13,8 +13,9 @@ undex is like for like:
             (PySPH 1.0b2 has no stand-alone form of it; see the note at the class)
   EOS       gas_dynamics.basic.IdealGasEOS, γ = 1.4
   kernel    CubicSpline(dim=1), support 2h; every pair term uses h_ij = ½(h_i + h_j)
-  time      LeapFrogIntegrator + LeapFrogStep (drift ½dt, one force evaluation,
-            kick dt for v, ρ, e, drift ½dt), fixed dt = 1e-4, 1500 steps to t = 0.15
+  time      LeapFrogIntegrator + LeapFrogStep: drift ½dt, one force evaluation,
+            kick v, ρ, e by dt, drift ½dt (drift-kick-drift; the rates at x^{n+½} see
+            v^n), fixed dt = 1e-4, 1500 steps to t = 0.15
   walls     DomainManager mirror at x = ±0.5 (as PySPH's own sod_shocktube.py)
 
 `--eqs m92` swaps the momentum/viscosity/energy trio for PySPH's single
@@ -25,10 +26,7 @@ Prints N, steps, the wall time of the solver loop alone (compilation and setup a
 excluded), particle-steps/s, the L1 density error against the exact Riemann solution
 and whether the run stayed stable. Threads: `--openmp` with OMP_NUM_THREADS set.
 """
-import os
-import sys
-import time
-import tempfile
+import os, shutil, sys, tempfile, time  # noqa: E401
 
 import numpy as np
 
@@ -131,8 +129,7 @@ def exact_density(x, t, x0=0.0, left=LEFT, right=RIGHT):
 # --------------------------------------------------------------------------
 class ClassicEnergy(Equation):
     def __init__(self, dest, sources, alpha=ALPHA, beta=BETA):
-        self.alpha = alpha
-        self.beta = beta
+        self.alpha, self.beta = alpha, beta
         super(ClassicEnergy, self).__init__(dest, sources)
 
     def initialize(self, d_idx, d_ae):
@@ -168,10 +165,9 @@ class ClassicSod(Application):
                            " + ClassicEnergy; m92: Monaghan92Accelerations")
 
     def consume_user_options(self):
-        o = self.options
-        self.nl = o.nl
         # Equal masses: dx_r / dx_l = rho_l / rho_r = 8, so nr = nl / 8.
-        self.nr = int(round(o.nl * RIGHT[0] / LEFT[0]))
+        self.nl = self.options.nl
+        self.nr = int(round(self.nl * RIGHT[0] / LEFT[0]))
         self.dxl, self.dxr = 0.5 / self.nl, 0.5 / self.nr
 
     def create_particles(self):
@@ -184,10 +180,7 @@ class ClassicSod(Application):
         p = np.where(right, RIGHT[2], LEFT[2])
         dx = np.where(right, self.dxr, self.dxl)
         m = rho * dx                                          # = 1/(2 nl) for all
-        if o.h_mode == "const-right":
-            h = np.full_like(x, o.hdx * self.dxr)
-        else:
-            h = o.hdx * dx
+        h = o.hdx * (np.full_like(x, self.dxr) if o.h_mode == "const-right" else dx)
         e = p / ((GAMMA - 1) * rho)
         fluid = get_particle_array(
             name="fluid", x=x, m=m, h=h, rho=rho, p=p, e=e,
@@ -245,11 +238,9 @@ def main():
     fluid = app.particles[0]
     nreal = int(np.sum(fluid.tag == 0))
 
-    # Track the smallest density seen during the run and the first right particle
-    # (index nl), where a contact instability shows first. A numpy min over N
-    # values per step costs microseconds against milliseconds per step.
-    # A collapsed particle soon turns positions into NaN, and PySPH's NNPS then
-    # segfaults, so stop the solver at the first step with rho <= 0 or NaN.
+    # Track the smallest density and the first right particle (index nl), where the
+    # contact instability shows first (microseconds a step, against milliseconds).
+    # Stop at the first rho <= 0 or NaN: PySPH's NNPS segfaults on NaN positions.
     track = {"min_rho": np.inf, "first_right_min": np.inf, "failed_at": None}
 
     def watch(solver):
@@ -266,6 +257,7 @@ def main():
     t0 = time.perf_counter()
     app.solver.solve(show_progress=False)
     wall = time.perf_counter() - t0
+    shutil.rmtree(outdir, ignore_errors=True)
     steps, t = app.solver.count, app.solver.t
 
     real = fluid.tag == 0

@@ -61,27 +61,42 @@ run_pysph() { # $1 = threads; prints the run's output, returns its status
 }
 rate_of() { sed -n 's/.*particle_steps_per_s = \([0-9.eE+-]*\).*/\1/p' <<<"$1"; }
 
-echo "== PySPH, 1 thread (serial build)"
-OUT1="$(run_pysph 1 || true)"; echo "$OUT1"
-echo "== PySPH, 2 threads (OpenMP)"
-OUT2="$(run_pysph 2 || true)"; echo "$OUT2"
-P1="$(rate_of "$OUT1")"; P2="$(rate_of "$OUT2")"
-if grep -q "stable = False" <<<"$OUT1$OUT2"; then
+# Best of REPEATS runs: on a small shared machine another process taking a core
+# makes OpenMP's spinning barriers up to 10x slower (seen on a 2-core box).
+best_rate() { # $1 = threads; sets BEST and ALL_OUT
+    local out r; BEST=""; ALL_OUT=""
+    for _ in $(seq "${REPEATS:-3}"); do
+        out="$(run_pysph "$1" || true)"; ALL_OUT+="$out"$'\n'
+        r="$(rate_of "$out")"
+        echo "  run: $(grep -o 'wall_time_s.*' <<<"$out") $(grep -o 'L1.*' <<<"$out")"
+        if [ -n "$r" ] && { [ -z "$BEST" ] || awk -v a="$r" -v b="$BEST" 'BEGIN { exit !(a > b) }'; }; then
+            BEST="$r"
+        fi
+    done
+    grep -v -e 'wall_time_s' <<<"$out"   # the last run's other lines (L1, stability)
+}
+
+echo "== PySPH, 1 thread (serial build), best of ${REPEATS:-3}"
+best_rate 1; P1="$BEST"; OUTS="$ALL_OUT"
+echo "== PySPH, 2 threads (OpenMP), best of ${REPEATS:-3}"
+best_rate 2; P2="$BEST"; OUTS+="$ALL_OUT"
+if grep -q "stable = False" <<<"$OUTS"; then
     echo "warning: a PySPH run went unstable and stopped early; its rate covers only" \
          "the steps it ran" >&2
 fi
 
 echo "== undex"
 U=""
+UNDEX="${CARGO_TARGET_DIR:-$ROOT/target}/release/undex"
 if (cd "$ROOT" && cargo build --release -q); then
-    if UJSON="$(cd "$ROOT" && target/release/undex bench sod --steps 1500 --threads 2 --json 2>/dev/null)"; then
+    if UJSON="$(cd "$ROOT" && "$UNDEX" bench sod --steps 1500 --threads 2 --json 2>/dev/null)"; then
         echo "$UJSON"
         U="$("$VENV/bin/python" -c '
 import json, sys
 d = json.loads(sys.stdin.read().strip().splitlines()[-1])
 for k in ("particles", "steps", "wall_time_s", "particle_steps_per_s"):
     assert k in d, "missing key %s" % k
-print(d["particle_steps_per_s"])' <<<"$UJSON" 2>/dev/null || true)"
+print("%.4e" % d["particle_steps_per_s"])' <<<"$UJSON" 2>/dev/null || true)"
         [ -n "$U" ] || echo "undex bench printed no usable JSON object (need keys" \
             "particles, steps, wall_time_s, particle_steps_per_s)" >&2
     else

@@ -69,6 +69,8 @@ pub struct PhaseTimes {
     pub boundaries: f64,
     /// Neighbour search structure.
     pub neighbours: f64,
+    /// Summation density (when used).
+    pub density: f64,
     /// Pair loop: density, momentum and energy rates and the time-step limit.
     pub rates: f64,
     /// Leapfrog kick and drift (and re-sorting).
@@ -79,6 +81,19 @@ pub struct PhaseTimes {
 
 impl PhaseTimes {
     pub fn total(&self) -> f64 {
-        self.predict_eos + self.boundaries + self.neighbours + self.rates + self.integrate + self.gauges
+        self.predict_eos + self.boundaries + self.neighbours + self.density + self.rates + self.integrate + self.gauges
+    }
+
+    /// Time spent since an earlier reading.
+    pub fn minus(&self, earlier: &PhaseTimes) -> PhaseTimes {
+        PhaseTimes {
+            predict_eos: self.predict_eos - earlier.predict_eos,
+            boundaries: self.boundaries - earlier.boundaries,
+            neighbours: self.neighbours - earlier.neighbours,
+            density: self.density - earlier.density,
+            rates: self.rates - earlier.rates,
+            integrate: self.integrate - earlier.integrate,
+            gauges: self.gauges - earlier.gauges,
+        }
     }
 }

@@ -65,8 +65,53 @@ enum Command {
         #[arg(long, short)]
         quiet: bool,
     },
+    /// Measure throughput on fixed inputs (particle-steps/s, pair interactions/s).
+    Bench {
+        /// sod, sod-scaling, slab, lattice3d or all.
+        #[arg(default_value = "all")]
+        which: String,
+        /// Steps per run [default: 1500 for sod, 300 for slab, 20 for lattice3d].
+        #[arg(long)]
+        steps: Option<u64>,
+        /// Threads; give several as a comma list, e.g. 1,2 [default: 1,2].
+        #[arg(long, value_delimiter = ',')]
+        threads: Vec<usize>,
+        /// Print one JSON object per run instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Write an exact reference solution as CSV.
+    Reference {
+        #[command(subcommand)]
+        which: ReferenceCommand,
+    },
     /// List the built-in materials.
     Materials,
+}
+
+#[derive(Subcommand)]
+enum ReferenceCommand {
+    /// The Taylor wave behind a planar CJ detonation (JWL products).
+    Taylor {
+        /// Time since initiation [s].
+        #[arg(long)]
+        time: f64,
+        /// Built-in explosive.
+        #[arg(long, default_value = "tnt_liu2003")]
+        material: String,
+        /// End condition at the initiation plane: rigid-wall (symmetry) or free-end.
+        #[arg(long, default_value = "rigid-wall")]
+        end: String,
+        /// Number of points.
+        #[arg(long, default_value_t = 1001)]
+        points: usize,
+        /// Extent of the output [m] (default 1.1 D t).
+        #[arg(long)]
+        x_max: Option<f64>,
+        /// Output file (default: standard output).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
 }
 
 fn install_signal_handlers() -> InterruptFlag {
@@ -225,6 +270,37 @@ pub fn main() -> i32 {
                 Err(e) => {
                     eprintln!("error: {e}");
                     EXIT_ERROR
+                }
+            }
+        }
+        Command::Bench { which, steps, threads, json } => crate::bench::command(&which, steps, &threads, json),
+        Command::Reference { which: ReferenceCommand::Taylor { time, material, end, points, x_max, out } } => {
+            use undex_core::reference::taylor_wave::TaylorEnd;
+            let end = match end.as_str() {
+                "rigid-wall" => TaylorEnd::RigidWall,
+                "free-end" => TaylorEnd::FreeEnd,
+                other => {
+                    eprintln!("error: --end {other}: allowed: rigid-wall, free-end");
+                    return EXIT_BAD_INPUT;
+                }
+            };
+            let mut buf = Vec::new();
+            if let Err(e) = crate::reference_cmd::taylor(&material, time, end, points, x_max, &mut buf) {
+                eprintln!("error: {e}");
+                return EXIT_BAD_INPUT;
+            }
+            match out {
+                Some(path) => match crate::output::write_atomic(&path, &buf) {
+                    Ok(()) => EXIT_OK,
+                    Err(e) => {
+                        eprintln!("error: {e}");
+                        EXIT_ERROR
+                    }
+                },
+                None => {
+                    use std::io::Write;
+                    let _ = std::io::stdout().write_all(&buf);
+                    EXIT_OK
                 }
             }
         }

@@ -6,6 +6,7 @@
 //! written; `undex resume <dir>` continues).
 
 mod analysis;
+mod bench;
 mod case;
 mod checkpoint;
 mod cli;
@@ -15,6 +16,7 @@ mod materials;
 mod plot;
 mod output;
 mod progress;
+mod reference_cmd;
 mod run;
 
 fn main() {

@@ -25,7 +25,8 @@ impl PriceConductivity {
     /// α_u v_sig^u (u_i − u_j)/ρ̄_ij.
     #[inline(always)]
     pub fn coefficient(&self, u_i: f64, u_j: f64, p_i: f64, p_j: f64, rho_mean: f64) -> f64 {
-        let v_sig = ((p_i - p_j).abs() / rho_mean).sqrt();
-        self.alpha_u * v_sig * (u_i - u_j) / rho_mean
+        let inv_rho = 1.0 / rho_mean;
+        let v_sig = ((p_i - p_j).abs() * inv_rho).sqrt();
+        self.alpha_u * v_sig * (u_i - u_j) * inv_rho
     }
 }

@@ -4,56 +4,70 @@
 //!
 //! Layout: `[ghosts before][real particles][ghosts after]`. In 1D, ghosts left of every
 //! real particle come first and the set is sorted along x, which `SortedSweep` needs.
+//! Positions and smoothing lengths are separate arrays (the neighbour search reads only
+//! those); everything else a pair needs sits in one `PairData` per particle, so a
+//! neighbour costs one cache line.
 
 use crate::boundary::Boundary;
 use crate::particles::FullStep;
 
+/// What a pair loop reads of a neighbour besides its position and smoothing length.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PairData<const D: usize> {
+    /// Velocity [m/s].
+    pub v: [f64; D],
+    /// Density [kg/m³].
+    pub rho: f64,
+    /// p/ρ² [m⁵/(kg·s²)], precomputed for the momentum and energy equations.
+    pub p_over_rho2: f64,
+    /// Pressure [Pa].
+    pub p: f64,
+    /// Sound speed [m/s].
+    pub c: f64,
+    /// Mass [kg].
+    pub m: f64,
+    /// Specific internal energy [J/kg].
+    pub u: f64,
+}
+
+impl<const D: usize> PairData<D> {
+    #[inline(always)]
+    fn new(v: [f64; D], s: &FullStep<D>, m: f64) -> Self {
+        PairData {
+            v,
+            rho: s.density,
+            p_over_rho2: s.pressure / (s.density * s.density),
+            p: s.pressure,
+            c: s.sound_speed,
+            m,
+            u: s.specific_energy,
+        }
+    }
+}
+
 #[derive(Clone, Debug, Default)]
 pub struct InteractionSet<const D: usize> {
+    /// Positions [m].
     pub x: Vec<[f64; D]>,
-    pub v: Vec<[f64; D]>,
-    pub rho: Vec<f64>,
-    /// p/ρ² [m⁵/(kg·s²)], precomputed for the momentum and energy equations.
-    pub p_over_rho2: Vec<f64>,
-    pub p: Vec<f64>,
-    pub c: Vec<f64>,
+    /// Smoothing lengths [m].
     pub h: Vec<f64>,
-    pub m: Vec<f64>,
-    pub u: Vec<f64>,
-    /// Index of the first real particle.
-    pub first_real: usize,
+    /// Everything else of each entry.
+    pub data: Vec<PairData<D>>,
     /// Real particle each entry copies (itself for real particles).
     pub source: Vec<u32>,
+    /// Index of the first real particle.
+    pub first_real: usize,
     /// (source particle, boundary index, mirrored position[0]) of each ghost; scratch.
     ghosts: Vec<(u32, u16, f64)>,
 }
 
 impl<const D: usize> InteractionSet<D> {
+    #[inline(always)]
     fn push(&mut self, source: usize, x: [f64; D], v: [f64; D], s: &FullStep<D>, m: f64) {
-        self.source.push(source as u32);
         self.x.push(x);
-        self.v.push(v);
-        self.rho.push(s.density);
-        self.p_over_rho2.push(s.pressure / (s.density * s.density));
-        self.p.push(s.pressure);
-        self.c.push(s.sound_speed);
         self.h.push(s.smoothing_length);
-        self.m.push(m);
-        self.u.push(s.specific_energy);
-    }
-
-    fn clear(&mut self) {
-        self.x.clear();
-        self.v.clear();
-        self.rho.clear();
-        self.p_over_rho2.clear();
-        self.p.clear();
-        self.c.clear();
-        self.h.clear();
-        self.m.clear();
-        self.u.clear();
-        self.source.clear();
-        self.ghosts.clear();
+        self.data.push(PairData::new(v, s, m));
+        self.source.push(source as u32);
     }
 
     /// Rebuild from the real particles' positions, full-step fields and masses.
@@ -67,21 +81,22 @@ impl<const D: usize> InteractionSet<D> {
         boundaries: &[Boundary<D>],
         half_support: f64,
     ) {
-        self.clear();
+        self.x.clear();
+        self.h.clear();
+        self.data.clear();
+        self.source.clear();
+        self.ghosts.clear();
         let n = positions.len();
         for (bi, boundary) in boundaries.iter().enumerate() {
             let Boundary::Symmetry(plane) = boundary;
             let mut reach = f64::NEG_INFINITY;
             for i in 0..n {
-                let r = half_support * fields[i].smoothing_length;
-                reach = reach.max(r - plane.signed_distance(&positions[i]));
+                reach = reach.max(half_support * fields[i].smoothing_length - plane.signed_distance(&positions[i]));
             }
             for i in 0..n {
                 let d = plane.signed_distance(&positions[i]);
-                let r = half_support * fields[i].smoothing_length;
-                if d - r < reach {
-                    let xg = plane.mirror_position(&positions[i]);
-                    self.ghosts.push((i as u32, bi as u16, xg[0]));
+                if d - half_support * fields[i].smoothing_length < reach {
+                    self.ghosts.push((i as u32, bi as u16, plane.mirror_position(&positions[i])[0]));
                 }
             }
         }
@@ -94,8 +109,11 @@ impl<const D: usize> InteractionSet<D> {
             self.push_ghost(i as usize, bi as usize, positions, fields, masses, boundaries);
         }
         self.first_real = self.x.len();
+        self.x.extend_from_slice(positions);
         for i in 0..n {
-            self.push(i, positions[i], fields[i].velocity, &fields[i], masses[i]);
+            self.h.push(fields[i].smoothing_length);
+            self.data.push(PairData::new(fields[i].velocity, &fields[i], masses[i]));
+            self.source.push(i as u32);
         }
         for &(i, bi, _) in &ghosts[split..] {
             self.push_ghost(i as usize, bi as usize, positions, fields, masses, boundaries);
@@ -121,13 +139,9 @@ impl<const D: usize> InteractionSet<D> {
     /// Copy density, pressure, sound speed and energy from the real particles again
     /// (after summation density and the EOS).
     pub fn refresh_fields(&mut self, fields: &[FullStep<D>]) {
-        for k in 0..self.x.len() {
+        for (k, d) in self.data.iter_mut().enumerate() {
             let s = &fields[self.source[k] as usize];
-            self.rho[k] = s.density;
-            self.p[k] = s.pressure;
-            self.p_over_rho2[k] = s.pressure / (s.density * s.density);
-            self.c[k] = s.sound_speed;
-            self.u[k] = s.specific_energy;
+            *d = PairData { v: d.v, m: d.m, ..PairData::new(d.v, s, d.m) };
         }
     }
 

@@ -30,7 +30,7 @@ use crate::detonation::Detonation;
 use crate::diagnostics::{FailedParticle, Failure, PhaseTimes, Totals};
 use crate::geometry::{smoothing_length, Geometry};
 use crate::material::Material;
-use crate::neighbours::NeighbourSearch;
+use crate::neighbours::{NeighbourLists, NeighbourSearch};
 use crate::particles::{FullStep, ParticleState, Rates};
 use crate::viscosity::MonaghanViscosity;
 use rayon::prelude::*;
@@ -132,6 +132,7 @@ pub struct Simulation<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> {
     previous_positions: Vec<[f64; D]>,
     previous_clock: Option<(f64, u64)>,
     set: InteractionSet<D>,
+    lists: NeighbourLists,
     stable_dt: f64,
     evaluated: bool,
     times: PhaseTimes,
@@ -197,6 +198,7 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
             previous_positions: vec![[0.0; D]; n],
             previous_clock: None,
             set: InteractionSet::default(),
+            lists: NeighbourLists::default(),
             stable_dt: f64::INFINITY,
             evaluated: false,
             times: PhaseTimes::default(),
@@ -261,50 +263,44 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
         if self.evaluated {
             return Ok(self.stable_dt);
         }
-        let t0 = Instant::now();
+        let mut clock = Instant::now();
         let half_support = 0.5 * self.geometry.support_radius(1.0);
-        self.predict();
-        let (t1, t2, t3);
+        let support_factor = self.geometry.support_radius(1.0);
         match self.scheme.density {
             DensityMethod::Continuity => {
-                self.equation_of_state();
+                self.predict(true);
+                lap(&mut self.times.predict_eos, &mut clock);
                 self.check_fields()?;
-                t1 = Instant::now();
                 self.set.rebuild(&self.state.position, &self.current, &self.state.mass, &self.boundaries, half_support);
-                t2 = Instant::now();
-                self.search.update(&self.set.x, &self.set.h, self.geometry.support_radius(1.0));
-                t3 = Instant::now();
+                lap(&mut self.times.boundaries, &mut clock);
+                self.search.update(&self.set.x, &self.set.h, support_factor);
+                self.lists.build(&self.search, &self.set.x, &self.set.h, self.set.first_real, self.current.len());
+                lap(&mut self.times.neighbours, &mut clock);
             }
             DensityMethod::Summation => {
                 // Positions and smoothing lengths first, then ρ by summation, then the EOS.
+                self.predict(false);
+                lap(&mut self.times.predict_eos, &mut clock);
                 self.set.rebuild(&self.state.position, &self.current, &self.state.mass, &self.boundaries, half_support);
-                t1 = Instant::now();
-                self.search.update(&self.set.x, &self.set.h, self.geometry.support_radius(1.0));
-                t2 = Instant::now();
+                lap(&mut self.times.boundaries, &mut clock);
+                self.search.update(&self.set.x, &self.set.h, support_factor);
+                self.lists.build(&self.search, &self.set.x, &self.set.h, self.set.first_real, self.current.len());
+                lap(&mut self.times.neighbours, &mut clock);
                 self.summation_density();
+                lap(&mut self.times.density, &mut clock);
                 self.equation_of_state();
                 self.check_fields()?;
                 self.set.refresh_fields(&self.current);
-                t3 = Instant::now();
+                lap(&mut self.times.predict_eos, &mut clock);
             }
         }
-        let pairs = rates::compute(&self.geometry, &self.search, &self.scheme, &self.set, &mut self.rates);
-        self.pair_count += pairs;
-        let dt = self
-            .rates
-            .par_iter()
-            .with_min_len(MIN_CHUNK)
-            .map(|r| r.time_step)
-            .reduce(|| f64::INFINITY, f64::min);
-        let t4 = Instant::now();
-        self.times.predict_eos += (t1 - t0).as_secs_f64();
-        self.times.boundaries += (t2 - t1).as_secs_f64();
-        self.times.neighbours += (t3 - t2).as_secs_f64();
-        self.times.rates += (t4 - t3).as_secs_f64();
-        self.check_rates(dt)?;
-        self.stable_dt = dt;
+        let totals = rates::compute(&self.geometry, &self.lists, &self.scheme, &self.set, &mut self.rates);
+        lap(&mut self.times.rates, &mut clock);
+        self.pair_count += totals.pairs;
+        self.check_rates(&totals)?;
+        self.stable_dt = totals.min_time_step;
         self.evaluated = true;
-        Ok(dt)
+        Ok(self.stable_dt)
     }
 
     /// Leapfrog kick and drift by Δt [s]; the clock advances to t + Δt (or to
@@ -361,23 +357,25 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
         self.times.integrate += t0.elapsed().as_secs_f64();
     }
 
-    /// Leapfrog predictor to the full step and the smoothing length.
-    fn predict(&mut self) {
+    /// Leapfrog predictor to the full step and the smoothing length; with
+    /// `with_eos`, also the burn fraction and the EOS (one pass over the particles).
+    fn predict(&mut self, with_eos: bool) {
         let half_dt = 0.5 * self.state.previous_dt;
         let eta = self.scheme.h_factor;
         let law = self.scheme.smoothing_length;
+        let time = self.state.time;
         let ParticleState {
             half, previous_rates, position, mass, material, lighting_time, burn_fraction, initial_smoothing_length, ..
         } = &mut self.state;
         let (half, previous_rates, position, mass, material, lighting_time, initial_h) =
             (&*half, &*previous_rates, &*position, &*mass, &*material, &*lighting_time, &*initial_smoothing_length);
-        let _ = (material, lighting_time, burn_fraction);
-        let geometry = &self.geometry;
+        let (materials, detonation, geometry) = (&self.materials, &self.detonation, &self.geometry);
         self.current
             .par_iter_mut()
+            .zip(burn_fraction.par_iter_mut())
             .enumerate()
             .with_min_len(MIN_CHUNK)
-            .for_each(|(i, out)| {
+            .for_each(|(i, (out, burn))| {
                 let hs = &half[i];
                 let r = &previous_rates[i];
                 let density = hs.density + half_dt * r.density;
@@ -391,10 +389,13 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
                     SmoothingLengthLaw::Density => smoothing_length(geometry, eta, &position[i], mass[i], density),
                 };
                 *out = FullStep { density, velocity, specific_energy, smoothing_length: h, pressure: 0.0, sound_speed: 0.0 };
+                if with_eos {
+                    eos_one(out, burn, &materials[material[i] as usize], detonation.as_ref(), time, lighting_time[i]);
+                }
             });
     }
 
-    /// Burn fraction (detonation model) and EOS: p = F·p_EOS(ρ, u), c.
+    /// Burn fraction (detonation model) and EOS for every particle.
     fn equation_of_state(&mut self) {
         let time = self.state.time;
         let ParticleState { material, lighting_time, burn_fraction, .. } = &mut self.state;
@@ -406,26 +407,21 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
             .enumerate()
             .with_min_len(MIN_CHUNK)
             .for_each(|(i, (out, burn))| {
-                let m = &materials[material[i] as usize];
-                if let (Some(ex), Some(model)) = (&m.explosive, detonation) {
-                    *burn = model.burn_fraction(*burn, time, lighting_time[i], out.smoothing_length, out.density, ex);
-                }
-                let (p, c) = m.eos.pressure_and_sound_speed(out.density, out.specific_energy);
-                out.pressure = *burn * p;
-                out.sound_speed = c;
+                eos_one(out, burn, &materials[material[i] as usize], detonation.as_ref(), time, lighting_time[i]);
             });
     }
 
     /// ρ_i = Σ_j m_j W_ij + m_i W_ii over the interaction set.
     fn summation_density(&mut self) {
-        let (set, search, geometry) = (&self.set, &self.search, &self.geometry);
+        let (set, lists, geometry) = (&self.set, &self.lists, &self.geometry);
         let off = set.first_real;
         self.current.par_iter_mut().enumerate().with_min_len(MIN_CHUNK).for_each(|(i, out)| {
             let a = off + i;
-            let mut rho = set.m[a] * geometry.pair_value(&set.x[a], &set.x[a], set.h[a]);
-            search.for_each_neighbour(&set.x, &set.h, a, |b| {
-                rho += set.m[b] * geometry.pair_value(&set.x[a], &set.x[b], 0.5 * (set.h[a] + set.h[b]));
-            });
+            let mut rho = set.data[a].m * geometry.pair_value(&set.x[a], &set.x[a], set.h[a]);
+            for &b in lists.of(a) {
+                let b = b as usize;
+                rho += set.data[b].m * geometry.pair_value(&set.x[a], &set.x[b], 0.5 * (set.h[a] + set.h[b]));
+            }
             out.density = rho;
         });
     }
@@ -496,14 +492,11 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
         }
     }
 
-    fn check_rates(&self, dt: f64) -> Result<(), Failure> {
-        let first = (0..self.rates.len()).into_par_iter().with_min_len(MIN_CHUNK).find_first(|&i| {
-            let r = &self.rates[i];
-            !(r.density.is_finite() && r.specific_energy.is_finite() && crate::vector::is_finite(&r.acceleration))
-        });
-        if let Some(i) = first {
+    fn check_rates(&self, totals: &rates::RateTotals) -> Result<(), Failure> {
+        if let Some(i) = totals.first_non_finite {
             return Err(self.failure(Some(i), "rates", "are not finite (dρ/dt, dv/dt or du/dt)".to_string()));
         }
+        let dt = totals.min_time_step;
         if !(dt >= self.scheme.min_time_step) {
             let i = self.rates.iter().position(|r| r.time_step == dt);
             return Err(self.failure(
@@ -522,13 +515,13 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
         let set = &self.set;
         let (mut num, mut den) = (0.0, 0.0);
         self.search.for_each_covering(&set.x, &set.h, point, |j| {
-            let w = self.geometry.interpolation_kernel(point, &set.x[j], set.h[j])
-                * self.geometry.coordinate_volume(&set.x[j], set.m[j], set.rho[j]);
+            let d = &set.data[j];
+            let w = self.geometry.interpolation_kernel(point, &set.x[j], set.h[j]) * self.geometry.coordinate_volume(&set.x[j], d.m, d.rho);
             let f = match field {
-                Field::Pressure => set.p[j],
-                Field::Density => set.rho[j],
-                Field::Velocity(k) => set.v[j][k],
-                Field::SpecificEnergy => set.u[j],
+                Field::Pressure => d.p,
+                Field::Density => d.rho,
+                Field::Velocity(k) => d.v[k],
+                Field::SpecificEnergy => d.u,
             };
             num += w * f;
             den += w;
@@ -558,4 +551,30 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
         }
         t
     }
+}
+
+/// Add the time since `clock` to `phase` [s] and restart the clock.
+#[inline]
+fn lap(phase: &mut f64, clock: &mut Instant) {
+    let now = Instant::now();
+    *phase += (now - *clock).as_secs_f64();
+    *clock = now;
+}
+
+/// Burn fraction and EOS of one particle: p = F·p_EOS(ρ, u), c = c_EOS(ρ, u).
+#[inline(always)]
+fn eos_one<const D: usize>(
+    out: &mut FullStep<D>,
+    burn: &mut f64,
+    material: &Material,
+    detonation: Option<&Detonation<D>>,
+    time: f64,
+    lighting_time: f64,
+) {
+    if let (Some(ex), Some(model)) = (&material.explosive, detonation) {
+        *burn = model.burn_fraction(*burn, time, lighting_time, out.smoothing_length, out.density, ex);
+    }
+    let (p, c) = material.eos.pressure_and_sound_speed(out.density, out.specific_energy);
+    out.pressure = *burn * p;
+    out.sound_speed = c;
 }

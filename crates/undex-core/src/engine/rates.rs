@@ -21,82 +21,116 @@
 use super::InteractionSet;
 use crate::engine::{SchemeConfig, MIN_CHUNK};
 use crate::geometry::Geometry;
-use crate::neighbours::NeighbourSearch;
+use crate::neighbours::NeighbourLists;
 use crate::particles::Rates;
-use crate::vector::{dot, norm2, sub};
+use crate::vector::{dot, sub};
 use rayon::prelude::*;
 
-/// Fill `rates` for the real particles of `set`; returns the number of pair evaluations.
-pub(super) fn compute<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>>(
+/// What the pair loop reports besides the rates themselves.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct RateTotals {
+    /// Pair evaluations.
+    pub pairs: u64,
+    /// Smallest CFL time step [s].
+    pub min_time_step: f64,
+    /// First particle whose rates are not finite.
+    pub first_non_finite: Option<usize>,
+}
+
+impl RateTotals {
+    fn merge(a: RateTotals, b: RateTotals) -> RateTotals {
+        RateTotals {
+            pairs: a.pairs + b.pairs,
+            min_time_step: a.min_time_step.min(b.min_time_step),
+            first_non_finite: match (a.first_non_finite, b.first_non_finite) {
+                (Some(x), Some(y)) => Some(x.min(y)),
+                (x, y) => x.or(y),
+            },
+        }
+    }
+}
+
+/// Accumulated rates of one particle.
+#[derive(Clone, Copy)]
+struct Acc<const D: usize> {
+    drho: f64,
+    dv: [f64; D],
+    du: f64,
+    mu_max: f64,
+}
+
+/// The contribution of neighbour b to particle a.
+#[inline(always)]
+fn pair<const D: usize, G: Geometry<D>>(
     geometry: &G,
-    search: &S,
+    scheme: &SchemeConfig,
+    set: &InteractionSet<D>,
+    a: usize,
+    b: usize,
+    acc: &mut Acc<D>,
+) -> bool {
+    let (h_a, da) = (set.h[a], &set.data[a]);
+    let h_ab = 0.5 * (h_a + set.h[b]);
+    let Some(g) = geometry.pair_gradients(&set.x[a], &set.x[b], h_ab) else {
+        return false;
+    };
+    let db = &set.data[b];
+    let vab = sub(&da.v, &db.v);
+    let rho_mean = 0.5 * (da.rho + db.rho);
+    let v = scheme.viscosity.term(dot(&vab, &g.x_ij), g.r2, h_ab, 0.5 * (da.c + db.c), rho_mean);
+    acc.mu_max = acc.mu_max.max(v.mu_abs);
+    let f = db.m * (da.p_over_rho2 + db.p_over_rho2 + v.pi);
+    let vg = dot(&da.v, &g.grad_i) + dot(&db.v, &g.grad_j);
+    acc.drho += db.m * vg;
+    for k in 0..D {
+        acc.dv[k] -= f * g.grad_i[k];
+    }
+    acc.du += 0.5 * f * vg;
+    if let Some(cond) = &scheme.conduction {
+        acc.du += db.m * cond.coefficient(da.u, db.u, da.p, db.p, rho_mean) * g.dw_dr;
+    }
+    true
+}
+
+/// Fill `rates` for the real particles of `set`.
+pub(super) fn compute<const D: usize, G: Geometry<D>>(
+    geometry: &G,
+    lists: &NeighbourLists,
     scheme: &SchemeConfig,
     set: &InteractionSet<D>,
     rates: &mut [Rates<D>],
-) -> u64 {
+) -> RateTotals {
     let visc = scheme.viscosity;
-    let conduction = scheme.conduction;
     let off = set.first_real;
+    let none = RateTotals { pairs: 0, min_time_step: f64::INFINITY, first_non_finite: None };
     rates
         .par_iter_mut()
         .enumerate()
-        .with_min_len(super::MIN_CHUNK.min(MIN_CHUNK))
+        .with_min_len(MIN_CHUNK)
         .map(|(i, out)| {
             let a = off + i;
-            let xa = set.x[a];
-            let va = set.v[a];
-            let (rho_a, pr_a, c_a, h_a, m_a) = (set.rho[a], set.p_over_rho2[a], set.c[a], set.h[a], set.m[a]);
-            let mut drho = 0.0;
-            let mut dv = [0.0; D];
-            let mut du = 0.0;
-            let mut mu_max: f64 = 0.0;
+            let (h_a, da) = (set.h[a], set.data[a]);
+            let mut acc = Acc { drho: 0.0, dv: [0.0; D], du: 0.0, mu_max: 0.0 };
             let mut pairs = 0u64;
-            search.for_each_neighbour(&set.x, &set.h, a, |b| {
-                let h_ab = 0.5 * (h_a + set.h[b]);
-                let Some(g) = geometry.pair_gradients(&xa, &set.x[b], h_ab) else {
-                    return;
-                };
-                pairs += 1;
-                let xab = sub(&xa, &set.x[b]);
-                let vb = &set.v[b];
-                let vab = sub(&va, vb);
-                let r2 = norm2(&xab);
-                let rho_mean = 0.5 * (rho_a + set.rho[b]);
-                let v = visc.term(dot(&vab, &xab), r2, h_ab, 0.5 * (c_a + set.c[b]), rho_mean);
-                mu_max = mu_max.max(v.mu_abs);
-                let p_ab = pr_a + set.p_over_rho2[b] + v.pi;
-                let m_b = set.m[b];
-                let vg = dot(&va, &g.grad_i) + dot(vb, &g.grad_j);
-                drho += m_b * vg;
-                let f = m_b * p_ab;
-                for k in 0..D {
-                    dv[k] -= f * g.grad_i[k];
-                }
-                du += 0.5 * f * vg;
-                if let Some(cond) = &conduction {
-                    // F_ij = ½ (g_i − g_j)·x̂_ij (≤ 0)
-                    let mut gx = 0.0;
-                    for k in 0..D {
-                        gx += (g.grad_i[k] - g.grad_j[k]) * xab[k];
-                    }
-                    let f_ij = 0.5 * gx / r2.sqrt();
-                    du += m_b * cond.coefficient(set.u[a], set.u[b], set.p[a], set.p[b], rho_mean) * f_ij;
-                }
-            });
-            if G::HAS_SELF_GRADIENT {
-                let gs = geometry.self_gradient(&xa, h_a);
-                let vgs = dot(&va, &gs);
-                drho += 2.0 * m_a * vgs;
-                for k in 0..D {
-                    dv[k] -= 2.0 * m_a * pr_a * gs[k];
-                }
-                du += 2.0 * m_a * pr_a * vgs;
+            for &b in lists.of(a) {
+                pairs += pair(geometry, scheme, set, a, b as usize, &mut acc) as u64;
             }
-            let div_v = -drho / rho_a;
-            let denom = h_a * div_v.abs() + c_a + 1.2 * (visc.alpha * c_a + visc.beta * mu_max);
+            if G::HAS_SELF_GRADIENT {
+                let gs = geometry.self_gradient(&set.x[a], h_a);
+                let vgs = dot(&da.v, &gs);
+                acc.drho += 2.0 * da.m * vgs;
+                for k in 0..D {
+                    acc.dv[k] -= 2.0 * da.m * da.p_over_rho2 * gs[k];
+                }
+                acc.du += 2.0 * da.m * da.p_over_rho2 * vgs;
+            }
+            let Acc { drho, dv, du, mu_max } = acc;
+            let div_v = -drho / da.rho;
+            let denom = h_a * div_v.abs() + da.c + 1.2 * (visc.alpha * da.c + visc.beta * mu_max);
             let time_step = if denom > 0.0 { scheme.cfl * h_a / denom } else { f64::INFINITY };
             *out = Rates { density: drho, acceleration: dv, specific_energy: du, time_step };
-            pairs
+            let finite = drho.is_finite() && du.is_finite() && crate::vector::is_finite(&dv);
+            RateTotals { pairs, min_time_step: time_step, first_non_finite: (!finite).then_some(i) }
         })
-        .sum()
+        .reduce(|| none, RateTotals::merge)
 }

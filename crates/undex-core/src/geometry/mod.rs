@@ -16,13 +16,22 @@ mod spherical;
 pub use planar::Planar;
 pub use spherical::Spherical;
 
-/// Kernel gradients of one pair (i, j) [1/m^(D+1)].
+/// Kernel gradients of one pair (i, j) [1/m^(D+1)], with the separation they came from.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PairGradients<const D: usize> {
     /// ∂W_ij/∂x_i.
     pub grad_i: [f64; D],
     /// ∂W_ij/∂x_j.
     pub grad_j: [f64; D],
+    /// x_i − x_j [m].
+    pub x_ij: [f64; D],
+    /// |x_i − x_j|² [m²].
+    pub r2: f64,
+    /// |x_i − x_j| [m].
+    pub r: f64,
+    /// Scalar gradient F_ij = ½ (∂W/∂x_i − ∂W/∂x_j)·x̂_ij (= dW/dr ≤ 0 in planar
+    /// geometry), symmetric in (i, j).
+    pub dw_dr: f64,
 }
 
 /// What the engine needs to know about the coordinates.

@@ -35,14 +35,15 @@ impl<const D: usize, K: Kernel<D>> Geometry<D> for Planar<D, K> {
             return None;
         }
         let r = r2.sqrt();
-        let f = self.kernel.derivative(r, hij) / r;
+        let dw_dr = self.kernel.derivative(r, hij);
+        let f = dw_dr / r;
         let mut grad_i = [0.0; D];
         let mut grad_j = [0.0; D];
         for k in 0..D {
             grad_i[k] = f * xij[k];
             grad_j[k] = -grad_i[k];
         }
-        Some(PairGradients { grad_i, grad_j })
+        Some(PairGradients { grad_i, grad_j, x_ij: xij, r2, r, dw_dr })
     }
 
     #[inline(always)]

@@ -72,11 +72,13 @@ impl Geometry<1> for Spherical {
     #[inline(always)]
     fn pair_gradients(&self, xi: &[f64; 1], xj: &[f64; 1], hij: f64) -> Option<PairGradients<1>> {
         let (a, b) = (xi[0], xj[0]);
-        if (a - b).abs() >= 2.0 * hij {
+        let d = a - b;
+        if d.abs() >= 2.0 * hij {
             return None;
         }
         let (ga, gb) = Self::kernel_gradients(a, b, hij);
-        Some(PairGradients { grad_i: [ga], grad_j: [gb] })
+        let dw_dr = 0.5 * (ga - gb) * d.signum();
+        Some(PairGradients { grad_i: [ga], grad_j: [gb], x_ij: [d], r2: d * d, r: d.abs(), dw_dr })
     }
 
     #[inline(always)]

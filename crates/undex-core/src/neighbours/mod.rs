@@ -17,10 +17,12 @@
 
 mod brute_force;
 mod cell_list;
+mod lists;
 mod sorted_sweep;
 
 pub use brute_force::BruteForce;
 pub use cell_list::CellList;
+pub use lists::NeighbourLists;
 pub use sorted_sweep::SortedSweep;
 
 /// A neighbour search structure over one set of positions and smoothing lengths.
@@ -101,6 +103,14 @@ mod tests {
         s.update(&x, &h, 2.0);
         let expected = collect(&oracle, &x, &h);
         assert_eq!(collect(&s, &x, &h), expected);
+        // The lists the pair loops read hold the same sets.
+        let mut lists = NeighbourLists::default();
+        lists.build(&s, &x, &h, 0, x.len());
+        for i in 0..x.len() {
+            let mut v: Vec<usize> = lists.of(i).iter().map(|&j| j as usize).collect();
+            v.sort_unstable();
+            assert_eq!(v, expected[i]);
+        }
         let total: usize = expected.iter().map(|v| v.len()).sum();
         assert!(total > 2 * n, "the test cloud must have neighbours ({total})");
         // Point queries (gauges).

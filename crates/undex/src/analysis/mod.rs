@@ -7,6 +7,7 @@ use serde_json::Value;
 use std::path::Path;
 
 pub mod profiles;
+pub mod slab;
 pub mod sod;
 
 use crate::case::schema::AnalysisKind;
@@ -16,6 +17,7 @@ pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Option<Val
     let Some(spec) = &case.spec.analysis else { return Ok(None) };
     match spec.kind {
         AnalysisKind::Sod => sod::analyse(case, dir, record).map(Some),
+        AnalysisKind::SlabDetonation => slab::analyse(case, dir, record).map(Some),
         other => Err(format!("analysis {other:?} is not available yet")),
     }
 }

@@ -1,0 +1,82 @@
+//! Neighbour lists: the neighbours of each real particle, found once per evaluation
+//! and then read by every pair loop of the step (summation density, rates) as plain
+//! slices, so the pair physics is a simple loop the compiler can optimise.
+//!
+//! Storage is a fixed stride per particle (the largest neighbour count), which lets the
+//! lists be filled in parallel without sharing and reused without allocation.
+
+use super::NeighbourSearch;
+use rayon::prelude::*;
+
+#[derive(Clone, Debug, Default)]
+pub struct NeighbourLists {
+    /// Slots per particle.
+    stride: usize,
+    /// Number of neighbours of each particle.
+    counts: Vec<u32>,
+    /// Neighbour indices, `stride` slots per particle.
+    slots: Vec<u32>,
+    /// Index of the first particle the lists are for, within the searched set.
+    offset: usize,
+}
+
+impl NeighbourLists {
+    /// Find the neighbours of set entries `offset .. offset + n` with `search` (already
+    /// updated for `x`, `h`). Neighbours are stored in the order the search visits them.
+    pub fn build<const D: usize, S: NeighbourSearch<D>>(&mut self, search: &S, x: &[[f64; D]], h: &[f64], offset: usize, n: usize) {
+        self.offset = offset;
+        self.counts.clear();
+        self.counts.resize(n, 0);
+        loop {
+            let stride = self.stride;
+            self.slots.clear();
+            self.slots.resize(n * stride, 0);
+            // Fill up to `stride`; count all, so an overflow is detected and retried.
+            let overflow = if stride == 0 {
+                self.counts.par_iter_mut().enumerate().with_min_len(512).for_each(|(i, c)| {
+                    let mut k = 0u32;
+                    search.for_each_neighbour(x, h, offset + i, |_| k += 1);
+                    *c = k;
+                });
+                true
+            } else {
+                self.counts
+                    .par_iter_mut()
+                    .zip(self.slots.par_chunks_mut(stride))
+                    .enumerate()
+                    .with_min_len(512)
+                    .map(|(i, (c, slots))| {
+                        let mut k = 0usize;
+                        search.for_each_neighbour(x, h, offset + i, |j| {
+                            if k < stride {
+                                slots[k] = j as u32;
+                            }
+                            k += 1;
+                        });
+                        *c = k as u32;
+                        k > stride
+                    })
+                    .reduce(|| false, |a, b| a || b)
+            };
+            if !overflow {
+                break;
+            }
+            let max = self.counts.iter().copied().max().unwrap_or(0) as usize;
+            // Headroom so that slowly growing neighbour counts do not re-allocate often.
+            self.stride = (max + max / 4 + 2).max(self.stride + 1);
+        }
+    }
+
+    /// Neighbours of set entry `a` (which must be in the built range).
+    #[inline(always)]
+    pub fn of(&self, a: usize) -> &[u32] {
+        let i = a - self.offset;
+        let s = i * self.stride;
+        &self.slots[s..s + self.counts[i] as usize]
+    }
+
+    /// Total number of stored neighbours.
+    pub fn total(&self) -> u64 {
+        self.counts.iter().map(|&c| c as u64).sum()
+    }
+}

@@ -1,0 +1,176 @@
+//! 1D slab detonation check (Liu et al. 2003, Figs. 1–3) against theory: the exact
+//! planar CJ detonation with its Taylor wave (`undex_core::reference::taylor_wave`).
+//!
+//! Measures, each with its reference:
+//! * front position at every output time (half-height of the pressure rise) vs D·t;
+//! * peak pressure at the front vs p_CJ;
+//! * the stagnant plateau behind the fan (rigid wall at x = 0) vs the exact plateau;
+//! * L1 relative pressure error over the slab at the last time vs the Taylor wave:
+//!   Σ|p − p_exact| / Σ p_exact over the particles;
+//! * the density integral ∫ρ dx over the slab vs ρ0 L (the paper's "equal shaded
+//!   areas" of its Fig. 2: mass conservation);
+//! * artificial model: the initial pressure and velocity of the charge.
+
+use super::profiles::{read_profile, Profile};
+use crate::case::schema::DetonationKind;
+use crate::case::Case;
+use crate::checkpoint::RunRecord;
+use serde_json::{json, Value};
+use std::path::Path;
+use undex_core::eos::{Eos, Jwl};
+use undex_core::material::Explosive;
+use undex_core::reference::taylor_wave::{TaylorEnd, TaylorWave};
+
+/// The explosive of the case: its JWL set and detonation data.
+pub fn explosive(case: &Case) -> Result<(Jwl, Explosive), String> {
+    for m in &case.materials {
+        if let (Eos::Jwl(j), Some(ex)) = (&m.eos, &m.explosive) {
+            return Ok((*j, *ex));
+        }
+    }
+    Err("the case has no explosive".into())
+}
+
+/// The exact solution of the case (rigid wall at the initiation end when there is a
+/// symmetry plane there).
+pub fn taylor_wave(case: &Case) -> Result<TaylorWave, String> {
+    let (jwl, ex) = explosive(case)?;
+    let end = if case.boundaries.is_empty() { TaylorEnd::FreeEnd } else { TaylorEnd::RigidWall };
+    TaylorWave::new(&jwl, ex.specific_energy, end)
+}
+
+/// Front position: the largest x where p reaches half the profile's peak pressure
+/// (linear interpolation between particles), and that peak.
+pub fn front(p: &Profile, material: &str) -> Option<(f64, f64)> {
+    let idx: Vec<usize> = (0..p.x.len()).filter(|&i| p.material[i] == material).collect();
+    let peak = idx.iter().map(|&i| p.pressure[i]).fold(f64::NEG_INFINITY, f64::max);
+    if !(peak > 0.0) {
+        return None;
+    }
+    let half = 0.5 * peak;
+    for w in idx.windows(2).rev() {
+        let (a, b) = (w[0], w[1]);
+        if p.pressure[a] >= half && p.pressure[b] < half {
+            let s = (p.pressure[a] - half) / (p.pressure[a] - p.pressure[b]);
+            return Some((p.x[a] + s * (p.x[b] - p.x[a]), peak));
+        }
+    }
+    None
+}
+
+/// ∫ρ dx over the particles of a material (trapezoid between particle positions, plus
+/// half a spacing at each end).
+fn density_integral(p: &Profile, material: &str) -> f64 {
+    let idx: Vec<usize> = (0..p.x.len()).filter(|&i| p.material[i] == material).collect();
+    let mut s = 0.0;
+    for w in idx.windows(2) {
+        s += 0.5 * (p.density[w[0]] + p.density[w[1]]) * (p.x[w[1]] - p.x[w[0]]);
+    }
+    if idx.len() >= 2 {
+        let (f, l) = (idx[0], idx[idx.len() - 1]);
+        s += p.density[f] * 0.5 * (p.x[idx[1]] - p.x[f]) + p.density[l] * 0.5 * (p.x[l] - p.x[idx[idx.len() - 2]]);
+    }
+    s
+}
+
+pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, String> {
+    let (jwl, ex) = explosive(case)?;
+    let he = case.materials.iter().find(|m| m.explosive.is_some()).map(|m| m.name.clone()).unwrap_or_default();
+    let region = case.spec.regions.iter().find(|r| r.material == he).ok_or("no explosive region")?;
+    let length = region.x_max_m - region.x_min_m;
+    let x0 = region.x_min_m;
+    let model = case.spec.detonation.as_ref().map(|d| d.model).ok_or("no detonation")?;
+    let profiles: Vec<Profile> =
+        record.profiles.iter().map(|(t, path)| read_profile(&dir.join(path), *t)).collect::<Result<_, _>>()?;
+    let first = profiles.first().ok_or("no profiles")?;
+    let last = profiles.last().ok_or("no profiles")?;
+    let n = first.material.iter().filter(|m| **m == he).count();
+    let spacing = length / n as f64;
+    let h0 = case.scheme.h_factor * spacing;
+    let mass_check = json!({
+        "reference": "rho0 * L (mass conservation; the seed's 'equal shaded areas' of Fig. 2)",
+        "initial_kg_m2": ex.density * length,
+        "final_kg_m2": density_integral(last, &he),
+        "relative_error": (density_integral(last, &he) - ex.density * length) / (ex.density * length),
+    });
+    if model == DetonationKind::Artificial {
+        let p0 = first.pressure.iter().zip(&first.material).filter(|(_, m)| **m == he).map(|(p, _)| *p);
+        let (pmin, pmax) = p0.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p), b.max(p)));
+        let vmax = first.velocity.iter().map(|v| v.abs()).fold(0.0, f64::max);
+        use undex_core::eos::EquationOfState;
+        return Ok(json!({
+            "model": "artificial",
+            "reference": "JWL at rho/rho0 = 1, E = E0 (seed: 8.3759e9 Pa)",
+            "initial_pressure_expected_pa": jwl.pressure(ex.density, ex.specific_energy),
+            "initial_pressure_min_pa": pmin,
+            "initial_pressure_max_pa": pmax,
+            "initial_max_speed_m_s": vmax,
+            "mass": mass_check,
+        }));
+    }
+    let exact = taylor_wave(case)?;
+    let cj = exact.cj();
+    let d = ex.detonation_velocity;
+    let tolerance = spacing + h0;
+    let mut fronts = Vec::new();
+    for p in &profiles {
+        if p.time == 0.0 {
+            continue;
+        }
+        let (xf, peak) = front(p, &he).ok_or_else(|| format!("no detonation front at t = {} s", p.time))?;
+        let expected = x0 + d * p.time;
+        fronts.push(json!({
+            "time_s": p.time,
+            "front_m": xf,
+            "expected_front_m": expected,
+            "front_error_m": xf - expected,
+            "peak_pressure_pa": peak,
+            "peak_over_cj": peak / cj.pressure,
+        }));
+    }
+    let t = last.time;
+    // Plateau: mean pressure over the inner 80 % of the stagnant region.
+    let plateau = exact.plateau().ok_or("no plateau (free end)")?;
+    let x_edge = exact.plateau_speed().unwrap_or(0.0) * t;
+    let inner: Vec<f64> = last
+        .x
+        .iter()
+        .zip(&last.pressure)
+        .filter(|(&x, _)| x > x0 + 0.1 * x_edge && x < x0 + 0.8 * x_edge)
+        .map(|(_, &p)| p)
+        .collect();
+    let plateau_sph = inner.iter().sum::<f64>() / inner.len().max(1) as f64;
+    let (mut num, mut den) = (0.0, 0.0);
+    for (i, &x) in last.x.iter().enumerate() {
+        if last.material[i] != he {
+            continue;
+        }
+        let pe = exact.sample(x - x0, t).pressure;
+        num += (last.pressure[i] - pe).abs();
+        den += pe.abs();
+    }
+    Ok(json!({
+        "model": "real",
+        "burn": format!("{:?}", case.spec.detonation.as_ref().map(|d| d.burn)).to_lowercase(),
+        "reference": "exact planar CJ detonation with its Taylor wave (rigid wall at the initiation end)",
+        "particles_in_charge": n,
+        "spacing_m": spacing,
+        "cj": {
+            "pressure_pa": cj.pressure, "detonation_velocity_m_s": cj.detonation_velocity,
+            "density_kg_m3": cj.density, "particle_velocity_m_s": cj.particle_velocity,
+        },
+        "front_tolerance_m": tolerance,
+        "fronts": fronts,
+        "final_time_s": t,
+        "final_peak_over_cj": fronts.last().and_then(|f| f["peak_over_cj"].as_f64()),
+        "plateau": {
+            "exact_pressure_pa": plateau.pressure,
+            "exact_density_kg_m3": plateau.density,
+            "exact_edge_m": x0 + x_edge,
+            "sph_mean_pressure_pa": plateau_sph,
+            "relative_error": (plateau_sph - plateau.pressure) / plateau.pressure,
+        },
+        "l1_relative_pressure_error": num / den,
+        "mass": mass_check,
+    }))
+}

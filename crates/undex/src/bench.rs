@@ -1,0 +1,209 @@
+//! `undex bench`: throughput on fixed inputs, reported the way the field does
+//! (particle-steps per second and pair interactions per second), for a given number of
+//! threads. Only the time-stepping loop is timed (no outputs).
+//!
+//! Inputs:
+//! * `sod`: the Sod case of `cases/verification/sod_shock_tube/` (N = 2880 by default),
+//!   a fixed number of steps;
+//! * `sod-scaling`: the same at N = 2880 · 2^k, to show that the cost per step grows
+//!   linearly with N;
+//! * `slab`: the 4000-particle TNT slab of `cases/liu2003/tnt_slab_detonation/`;
+//! * `lattice3d`: a 3D ideal-gas lattice (46³ ≈ 97 000 particles) with a Gaussian
+//!   pressure bump, on the 3D cell list, so the 3D path stays honest.
+
+use crate::case::{build::build_case, load::parse_case_text, Case};
+use serde_json::{json, Value};
+use std::path::Path;
+use std::time::Instant;
+use undex_core::diagnostics::PhaseTimes;
+use undex_core::eos::{Eos, IdealGas};
+use undex_core::geometry::{Geometry, Planar};
+use undex_core::kernel::CubicSpline;
+use undex_core::material::Material;
+use undex_core::neighbours::{CellList, NeighbourSearch, SortedSweep};
+use undex_core::particles::{InitialParticle, ParticleState};
+use undex_core::{SchemeConfig, Simulation};
+
+pub const SOD_CASE: &str = include_str!("../../../cases/verification/sod_shock_tube/case.toml");
+
+/// Result of one benchmark run.
+#[derive(Clone, Debug)]
+pub struct BenchResult {
+    pub name: String,
+    pub particles: usize,
+    pub steps: u64,
+    pub threads: usize,
+    pub wall_time_s: f64,
+    pub pair_interactions: u64,
+    pub phases: PhaseTimes,
+}
+
+impl BenchResult {
+    pub fn particle_steps_per_s(&self) -> f64 {
+        self.particles as f64 * self.steps as f64 / self.wall_time_s
+    }
+    pub fn to_json(&self) -> Value {
+        json!({
+            "name": self.name,
+            "particles": self.particles,
+            "steps": self.steps,
+            "threads": self.threads,
+            "wall_time_s": self.wall_time_s,
+            "particle_steps_per_s": self.particle_steps_per_s(),
+            "pair_interactions_per_s": self.pair_interactions as f64 / self.wall_time_s,
+            "phase_times_s": {
+                "predict_eos": self.phases.predict_eos, "boundaries": self.phases.boundaries,
+                "neighbours": self.phases.neighbours, "density": self.phases.density,
+                "rates": self.phases.rates, "integrate": self.phases.integrate,
+            },
+        })
+    }
+}
+
+fn step_loop<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>>(name: &str, sim: &mut Simulation<D, G, S>, steps: u64) -> Result<BenchResult, String> {
+    // One untimed step so buffers are allocated before timing.
+    let dt = sim.evaluate().map_err(|e| e.to_string())?;
+    sim.advance(dt, None);
+    let pairs0 = sim.pair_interactions();
+    let phases0 = sim.phase_times();
+    let t = Instant::now();
+    for _ in 0..steps {
+        let dt = sim.evaluate().map_err(|e| e.to_string())?;
+        sim.advance(dt, None);
+    }
+    let wall = t.elapsed().as_secs_f64();
+    let p1 = sim.phase_times();
+    Ok(BenchResult {
+        name: name.to_string(),
+        particles: sim.len(),
+        steps,
+        threads: rayon::current_num_threads(),
+        wall_time_s: wall,
+        pair_interactions: sim.pair_interactions() - pairs0,
+        phases: p1.minus(&phases0),
+    })
+}
+
+/// A case's simulation (1D planar or spherical).
+pub fn case_simulation_1d(case: &Case) -> Simulation<1, Planar<1, CubicSpline>, SortedSweep> {
+    Simulation::new(
+        Planar::new(CubicSpline),
+        SortedSweep::default(),
+        case.scheme.clone(),
+        case.materials.clone(),
+        case.detonation.clone(),
+        case.boundaries.clone(),
+        Some(case.bounds),
+        ParticleState::new(&case.particles),
+        true,
+    )
+}
+
+fn embedded_case(name: &str, text: &str, overrides: &[String]) -> Result<Case, String> {
+    let path = Path::new(name);
+    let (text, file) = parse_case_text(path, text, overrides).map_err(|e| e.to_string())?;
+    build_case(path, text, file).map_err(|e| e.to_string())
+}
+
+/// The Sod case with `scale` × its particle count, for `steps` steps.
+pub fn bench_sod(scale: u64, steps: u64) -> Result<BenchResult, String> {
+    let case = embedded_case(
+        "cases/verification/sod_shock_tube/case.toml",
+        SOD_CASE,
+        &[format!("region[0].particles={}", 2560 * scale), format!("region[1].particles={}", 320 * scale)],
+    )?;
+    let mut sim = case_simulation_1d(&case);
+    step_loop(&format!("sod N={}", case.particles.len()), &mut sim, steps)
+}
+
+/// A 3D ideal-gas lattice of n³ particles (unit cube, ρ = 1, p = 1 plus a Gaussian
+/// bump), on the cell list.
+pub fn bench_lattice3d(n: usize, steps: u64) -> Result<BenchResult, String> {
+    let dx = 1.0 / n as f64;
+    let gamma = 1.4;
+    let mut particles = Vec::with_capacity(n * n * n);
+    for i in 0..n {
+        for j in 0..n {
+            for k in 0..n {
+                let x = [(i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx, (k as f64 + 0.5) * dx];
+                let r2 = (x[0] - 0.5).powi(2) + (x[1] - 0.5).powi(2) + (x[2] - 0.5).powi(2);
+                let p = 1.0 + 0.5 * (-r2 / 0.01).exp();
+                particles.push(InitialParticle { position: x, velocity: [0.0; 3], density: 1.0, specific_energy: p / (gamma - 1.0), mass: dx * dx * dx, material: 0 });
+            }
+        }
+    }
+    let materials = vec![Material { name: "ideal_gas".into(), eos: Eos::IdealGas(IdealGas::new(gamma).map_err(|e| e.to_string())?), explosive: None }];
+    let mut sim = Simulation::new(
+        Planar::<3, _>::new(CubicSpline),
+        CellList::<3>::default(),
+        SchemeConfig::default(),
+        materials,
+        None,
+        Vec::new(),
+        None,
+        ParticleState::new(&particles),
+        true,
+    );
+    step_loop(&format!("lattice3d N={}", n * n * n), &mut sim, steps)
+}
+
+/// The `undex bench` command.
+pub fn command(which: &str, steps: Option<u64>, threads: &[usize], json: bool) -> i32 {
+    let threads = if threads.is_empty() { vec![1, 2] } else { threads.to_vec() };
+    type Run = Box<dyn Fn() -> Result<Vec<BenchResult>, String> + Send + Sync>;
+    let runs: Vec<(&str, Run)> = vec![
+        ("sod", Box::new(move || Ok(vec![bench_sod(1, steps.unwrap_or(1500))?]))),
+        (
+            "sod-scaling",
+            Box::new(move || (0..4).map(|k| bench_sod(1 << k, steps.unwrap_or(300))).collect::<Result<Vec<_>, _>>()),
+        ),
+        ("lattice3d", Box::new(move || Ok(vec![bench_lattice3d(46, steps.unwrap_or(20))?]))),
+    ];
+    let known: Vec<&str> = runs.iter().map(|(n, _)| *n).collect();
+    if which != "all" && !known.contains(&which) {
+        eprintln!("error: unknown benchmark \"{which}\"; allowed: all, {}", known.join(", "));
+        return crate::cli::EXIT_BAD_INPUT;
+    }
+    if !json {
+        println!("{:<22} {:>8} {:>7} {:>8} {:>10} {:>14} {:>14}", "benchmark", "N", "steps", "threads", "wall [s]", "particle-st/s", "pairs/s");
+    }
+    for (name, run) in &runs {
+        if which != "all" && which != *name {
+            continue;
+        }
+        for &t in &threads {
+            let pool = match rayon::ThreadPoolBuilder::new().num_threads(t).build() {
+                Ok(p) => p,
+                Err(e) => {
+                    eprintln!("error: cannot start {t} threads: {e}");
+                    return crate::cli::EXIT_ERROR;
+                }
+            };
+            match pool.install(|| run()) {
+                Ok(results) => {
+                    for r in results {
+                        if json {
+                            println!("{}", r.to_json());
+                        } else {
+                            println!(
+                                "{:<22} {:>8} {:>7} {:>8} {:>10.3} {:>14.3e} {:>14.3e}",
+                                r.name,
+                                r.particles,
+                                r.steps,
+                                r.threads,
+                                r.wall_time_s,
+                                r.particle_steps_per_s(),
+                                r.pair_interactions as f64 / r.wall_time_s
+                            );
+                        }
+                    }
+                }
+                Err(e) => {
+                    eprintln!("error: benchmark {name}: {e}");
+                    return crate::cli::EXIT_FAILED;
+                }
+            }
+        }
+    }
+    crate::cli::EXIT_OK
+}
