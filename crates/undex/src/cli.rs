@@ -80,6 +80,23 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Reproduce the seed paper: all its cases in both detonation models, with figures and a report.
+    Reproduce {
+        /// Output directory [default: runs/reproduce (runs/reproduce-quick with --quick)].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Coarse resolutions: seconds instead of a minute (not the paper's resolution).
+        #[arg(long)]
+        quick: bool,
+        /// Replace an existing output directory.
+        #[arg(long)]
+        force: bool,
+        /// Runs at a time [default: number of cores].
+        #[arg(long)]
+        jobs: Option<usize>,
+        #[arg(long, short)]
+        quiet: bool,
+    },
     /// Write an exact reference solution as CSV.
     Reference {
         #[command(subcommand)]
@@ -189,6 +206,7 @@ pub fn main() -> i32 {
                 draw_figures: !no_figures,
                 interrupt: Some(install_signal_handlers()),
                 label: case.name().to_string(),
+                bar: None,
             };
             match run_case(&case, &opts) {
                 Ok(outcome) => {
@@ -260,6 +278,7 @@ pub fn main() -> i32 {
                 draw_figures: ck.draw_figures,
                 interrupt: Some(install_signal_handlers()),
                 label: case.name().to_string(),
+                bar: None,
             };
             eprintln!("undex: resuming {} from t = {:e} s (step {})", case.name(), ck.time(), ck.step());
             match resume_case(&case, &opts, ck) {
@@ -272,6 +291,14 @@ pub fn main() -> i32 {
                     EXIT_ERROR
                 }
             }
+        }
+        Command::Reproduce { out, quick, force, jobs, quiet } => {
+            let dir = out.unwrap_or_else(|| PathBuf::from(if quick { "runs/reproduce-quick" } else { "runs/reproduce" }));
+            if let Err(e) = crate::output::prepare_output_dir(&dir, force) {
+                eprintln!("error: {e}");
+                return EXIT_BAD_INPUT;
+            }
+            crate::reproduce::command(&dir, quick, jobs, !quiet, Some(install_signal_handlers()))
         }
         Command::Bench { which, steps, threads, json } => crate::bench::command(&which, steps, &threads, json),
         Command::Reference { which: ReferenceCommand::Taylor { time, material, end, points, x_max, out } } => {

@@ -17,6 +17,7 @@ mod plot;
 mod output;
 mod progress;
 mod reference_cmd;
+mod reproduce;
 mod run;
 
 fn main() {

@@ -40,12 +40,10 @@ pub struct MaterialError {
 }
 
 impl From<EosError> for MaterialError {
+    /// An EOS names either one parameter or, for a check of the whole set, itself.
     fn from(e: EosError) -> Self {
-        let field = if e.parameter.contains('_') || e.parameter.len() <= 6 {
-            format!("parameters.{}", e.parameter)
-        } else {
-            "parameters".to_string()
-        };
+        let whole_set = ["ideal_gas", "jwl", "water_polynomial"].contains(&e.parameter.as_str());
+        let field = if whole_set { "parameters".to_string() } else { format!("parameters.{}", e.parameter) };
         MaterialError { field, message: e.message }
     }
 }

@@ -14,9 +14,16 @@ const TICKS: u64 = 10_000;
 
 impl Progress {
     /// A bar for a run from `start_time` to `end_time` [s]; `prefix` names the run.
-    pub fn new(prefix: &str, start_time: f64, end_time: f64, visible: bool) -> Self {
+    /// With `bar`, that bar (e.g. one line of a multi-run display) is used.
+    pub fn new(prefix: &str, start_time: f64, end_time: f64, visible: bool, bar: Option<ProgressBar>) -> Self {
         let bar = visible.then(|| {
-            let b = ProgressBar::with_draw_target(Some(TICKS), ProgressDrawTarget::stderr_with_hz(10));
+            let b = match bar {
+                Some(b) => {
+                    b.set_length(TICKS);
+                    b
+                }
+                None => ProgressBar::with_draw_target(Some(TICKS), ProgressDrawTarget::stderr_with_hz(10)),
+            };
             b.set_style(
                 ProgressStyle::with_template("{prefix} {bar:30.cyan/blue} {percent:>3}% {msg} [{elapsed_precise}, ETA {eta}]")
                     .expect("valid template")

@@ -70,6 +70,8 @@ pub struct RunOptions {
     pub interrupt: Option<InterruptFlag>,
     /// Label of the progress bar.
     pub label: String,
+    /// A bar to draw the progress on (one line of a multi-run display); `None` makes one.
+    pub bar: Option<indicatif::ProgressBar>,
 }
 
 /// How a run ended.
@@ -276,7 +278,7 @@ fn run_with<G: Geometry<1>>(case: &Case, opts: &RunOptions, geometry: G, checkpo
     let end = case.end_time();
     let times = &case.output_times;
     let tol = 1e-12 * end;
-    let mut progress = Progress::new(&opts.label, sim.time(), end, opts.show_progress);
+    let mut progress = Progress::new(&opts.label, sim.time(), end, opts.show_progress, opts.bar.clone());
     let mut last_checkpoint = (sim.step(), sim.time());
     let mut checkpoint_path = None;
     let mut dt_min = f64::INFINITY;

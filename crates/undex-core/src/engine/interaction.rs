@@ -45,6 +45,11 @@ impl<const D: usize> PairData<D> {
     }
 }
 
+#[inline(always)]
+fn is_active<const D: usize>(v: &[f64; D], p: f64) -> bool {
+    p != 0.0 || v.iter().any(|&c| c != 0.0)
+}
+
 #[derive(Clone, Debug, Default)]
 pub struct InteractionSet<const D: usize> {
     /// Positions [m].
@@ -55,6 +60,9 @@ pub struct InteractionSet<const D: usize> {
     pub data: Vec<PairData<D>>,
     /// Real particle each entry copies (itself for real particles).
     pub source: Vec<u32>,
+    /// Whether the entry moves or has pressure (v ≠ 0 or p ≠ 0). A particle whose
+    /// neighbours and itself are all at rest without pressure has exactly zero rates.
+    pub active: Vec<bool>,
     /// Index of the first real particle.
     pub first_real: usize,
     /// (source particle, boundary index, mirrored position[0]) of each ghost; scratch.
@@ -68,6 +76,7 @@ impl<const D: usize> InteractionSet<D> {
         self.h.push(s.smoothing_length);
         self.data.push(PairData::new(v, s, m));
         self.source.push(source as u32);
+        self.active.push(is_active(&v, s.pressure));
     }
 
     /// Rebuild from the real particles' positions, full-step fields and masses.
@@ -85,6 +94,7 @@ impl<const D: usize> InteractionSet<D> {
         self.h.clear();
         self.data.clear();
         self.source.clear();
+        self.active.clear();
         self.ghosts.clear();
         let n = positions.len();
         for (bi, boundary) in boundaries.iter().enumerate() {
@@ -110,11 +120,10 @@ impl<const D: usize> InteractionSet<D> {
         }
         self.first_real = self.x.len();
         self.x.extend_from_slice(positions);
-        for i in 0..n {
-            self.h.push(fields[i].smoothing_length);
-            self.data.push(PairData::new(fields[i].velocity, &fields[i], masses[i]));
-            self.source.push(i as u32);
-        }
+        self.h.extend(fields.iter().map(|f| f.smoothing_length));
+        self.data.extend(fields.iter().zip(masses).map(|(f, &m)| PairData::new(f.velocity, f, m)));
+        self.source.extend(0..n as u32);
+        self.active.extend(fields.iter().map(|f| is_active(&f.velocity, f.pressure)));
         for &(i, bi, _) in &ghosts[split..] {
             self.push_ghost(i as usize, bi as usize, positions, fields, masses, boundaries);
         }
@@ -142,6 +151,7 @@ impl<const D: usize> InteractionSet<D> {
         for (k, d) in self.data.iter_mut().enumerate() {
             let s = &fields[self.source[k] as usize];
             *d = PairData { v: d.v, m: d.m, ..PairData::new(d.v, s, d.m) };
+            self.active[k] = is_active(&d.v, d.p);
         }
     }
 

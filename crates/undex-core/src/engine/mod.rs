@@ -36,8 +36,20 @@ use crate::viscosity::MonaghanViscosity;
 use rayon::prelude::*;
 use std::time::Instant;
 
-/// Particles per rayon task: small runs stay on one thread, large ones split evenly.
-const MIN_CHUNK: usize = 512;
+/// Below this many particles a loop runs on the calling thread: measured on 2 cores,
+/// thread hand-offs cost more than they save for 1D runs of a few thousand particles
+/// (reproduce runs independent cases in parallel instead).
+pub const PARALLEL_THRESHOLD: usize = 20_000;
+
+/// Minimum particles per rayon task for a loop over n particles.
+#[inline]
+pub(crate) fn chunk(n: usize) -> usize {
+    if n < PARALLEL_THRESHOLD {
+        n.max(1)
+    } else {
+        (n / (4 * rayon::current_num_threads())).max(2048)
+    }
+}
 
 /// How the smoothing length follows the particles.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -133,6 +145,8 @@ pub struct Simulation<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> {
     previous_clock: Option<(f64, u64)>,
     set: InteractionSet<D>,
     lists: NeighbourLists,
+    /// Mass each particle carries in the pair sums (`Geometry::pair_mass`).
+    pair_mass: Vec<f64>,
     stable_dt: f64,
     evaluated: bool,
     times: PhaseTimes,
@@ -199,6 +213,7 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
             previous_clock: None,
             set: InteractionSet::default(),
             lists: NeighbourLists::default(),
+            pair_mass: vec![0.0; n],
             stable_dt: f64::INFINITY,
             evaluated: false,
             times: PhaseTimes::default(),
@@ -271,7 +286,7 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
                 self.predict(true);
                 lap(&mut self.times.predict_eos, &mut clock);
                 self.check_fields()?;
-                self.set.rebuild(&self.state.position, &self.current, &self.state.mass, &self.boundaries, half_support);
+                self.set.rebuild(&self.state.position, &self.current, &self.pair_mass, &self.boundaries, half_support);
                 lap(&mut self.times.boundaries, &mut clock);
                 self.search.update(&self.set.x, &self.set.h, support_factor);
                 self.lists.build(&self.search, &self.set.x, &self.set.h, self.set.first_real, self.current.len());
@@ -281,7 +296,7 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
                 // Positions and smoothing lengths first, then ρ by summation, then the EOS.
                 self.predict(false);
                 lap(&mut self.times.predict_eos, &mut clock);
-                self.set.rebuild(&self.state.position, &self.current, &self.state.mass, &self.boundaries, half_support);
+                self.set.rebuild(&self.state.position, &self.current, &self.pair_mass, &self.boundaries, half_support);
                 lap(&mut self.times.boundaries, &mut clock);
                 self.search.update(&self.set.x, &self.set.h, support_factor);
                 self.lists.build(&self.search, &self.set.x, &self.set.h, self.set.first_real, self.current.len());
@@ -306,6 +321,7 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
     /// Leapfrog kick and drift by Δt [s]; the clock advances to t + Δt (or to
     /// `land_on`, when given, so that output times are hit exactly).
     pub fn advance(&mut self, dt: f64, land_on: Option<f64>) {
+        let n = self.current.len();
         assert!(self.evaluated, "evaluate() must precede advance()");
         let t0 = Instant::now();
         let kick = 0.5 * (self.state.previous_dt + dt);
@@ -319,7 +335,7 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
             .par_iter_mut()
             .zip(self.state.half.par_iter_mut())
             .enumerate()
-            .with_min_len(MIN_CHUNK)
+            .with_min_len(chunk(n))
             .for_each(|(i, (x, half))| {
                 let r = &rates[i];
                 if summation {
@@ -360,6 +376,7 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
     /// Leapfrog predictor to the full step and the smoothing length; with
     /// `with_eos`, also the burn fraction and the EOS (one pass over the particles).
     fn predict(&mut self, with_eos: bool) {
+        let n = self.current.len();
         let half_dt = 0.5 * self.state.previous_dt;
         let eta = self.scheme.h_factor;
         let law = self.scheme.smoothing_length;
@@ -373,9 +390,11 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
         self.current
             .par_iter_mut()
             .zip(burn_fraction.par_iter_mut())
+            .zip(self.pair_mass.par_iter_mut())
             .enumerate()
-            .with_min_len(MIN_CHUNK)
-            .for_each(|(i, (out, burn))| {
+            .with_min_len(chunk(n))
+            .for_each(|(i, ((out, burn), pm))| {
+                *pm = geometry.pair_mass(&position[i], mass[i]);
                 let hs = &half[i];
                 let r = &previous_rates[i];
                 let density = hs.density + half_dt * r.density;
@@ -397,6 +416,7 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
 
     /// Burn fraction (detonation model) and EOS for every particle.
     fn equation_of_state(&mut self) {
+        let n = self.current.len();
         let time = self.state.time;
         let ParticleState { material, lighting_time, burn_fraction, .. } = &mut self.state;
         let (material, lighting_time) = (&*material, &*lighting_time);
@@ -405,7 +425,7 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
             .par_iter_mut()
             .zip(burn_fraction.par_iter_mut())
             .enumerate()
-            .with_min_len(MIN_CHUNK)
+            .with_min_len(chunk(n))
             .for_each(|(i, (out, burn))| {
                 eos_one(out, burn, &materials[material[i] as usize], detonation.as_ref(), time, lighting_time[i]);
             });
@@ -413,9 +433,10 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
 
     /// ρ_i = Σ_j m_j W_ij + m_i W_ii over the interaction set.
     fn summation_density(&mut self) {
+        let n = self.current.len();
         let (set, lists, geometry) = (&self.set, &self.lists, &self.geometry);
         let off = set.first_real;
-        self.current.par_iter_mut().enumerate().with_min_len(MIN_CHUNK).for_each(|(i, out)| {
+        self.current.par_iter_mut().enumerate().with_min_len(chunk(n)).for_each(|(i, out)| {
             let a = off + i;
             let mut rho = set.data[a].m * geometry.pair_value(&set.x[a], &set.x[a], set.h[a]);
             for &b in lists.of(a) {
@@ -442,6 +463,7 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
     }
 
     fn check_fields(&self) -> Result<(), Failure> {
+        let n = self.current.len();
         let bad = |i: usize| -> Option<(&'static str, String)> {
             let s = &self.current[i];
             let x = &self.state.position[i];
@@ -482,7 +504,32 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
             }
             None
         };
-        let first = (0..self.current.len()).into_par_iter().with_min_len(MIN_CHUNK).find_first(|&i| bad(i).is_some());
+        // Fast test first (finite and positive, inside the bounds); the detailed
+        // diagnosis only for the first particle that fails it.
+        let bounds = self.bounds;
+        let healthy = |i: usize| -> bool {
+            let s = &self.current[i];
+            let x = &self.state.position[i];
+            let mut ok = s.density > 0.0
+                && s.density < f64::INFINITY
+                && s.smoothing_length > 0.0
+                && s.smoothing_length < f64::INFINITY
+                && s.specific_energy.is_finite()
+                && s.pressure.is_finite()
+                && s.sound_speed.is_finite();
+            for k in 0..D {
+                ok &= s.velocity[k].is_finite() && x[k].is_finite();
+                if let Some(b) = &bounds {
+                    ok &= x[k] >= b.min[k] && x[k] <= b.max[k];
+                }
+            }
+            ok
+        };
+        let first = if (0..n).all(healthy) {
+            None
+        } else {
+            (0..n).into_par_iter().with_min_len(chunk(n)).find_first(|&i| bad(i).is_some())
+        };
         match first {
             Some(i) => {
                 let (q, p) = bad(i).unwrap();
@@ -516,7 +563,7 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
         let (mut num, mut den) = (0.0, 0.0);
         self.search.for_each_covering(&set.x, &set.h, point, |j| {
             let d = &set.data[j];
-            let w = self.geometry.interpolation_kernel(point, &set.x[j], set.h[j]) * self.geometry.coordinate_volume(&set.x[j], d.m, d.rho);
+            let w = self.geometry.interpolation_kernel(point, &set.x[j], set.h[j]) * (d.m / d.rho);
             let f = match field {
                 Field::Pressure => d.p,
                 Field::Density => d.rho,

@@ -19,7 +19,7 @@
 //! the step, and the maximum over approaching neighbours (for which Π_ij ≠ 0).
 
 use super::InteractionSet;
-use crate::engine::{SchemeConfig, MIN_CHUNK};
+use crate::engine::{chunk, SchemeConfig};
 use crate::geometry::Geometry;
 use crate::neighbours::NeighbourLists;
 use crate::particles::Rates;
@@ -103,19 +103,28 @@ pub(super) fn compute<const D: usize, G: Geometry<D>>(
     let visc = scheme.viscosity;
     let off = set.first_real;
     let none = RateTotals { pairs: 0, min_time_step: f64::INFINITY, first_non_finite: None };
+    let n = rates.len();
     rates
         .par_iter_mut()
         .enumerate()
-        .with_min_len(MIN_CHUNK)
+        .with_min_len(chunk(n))
         .map(|(i, out)| {
             let a = off + i;
             let (h_a, da) = (set.h[a], set.data[a]);
             let mut acc = Acc { drho: 0.0, dv: [0.0; D], du: 0.0, mu_max: 0.0 };
             let mut pairs = 0u64;
-            for &b in lists.of(a) {
-                pairs += pair(geometry, scheme, set, a, b as usize, &mut acc) as u64;
+            let neighbours = lists.of(a);
+            // At rest without pressure, with every neighbour likewise: all terms are
+            // exactly zero (v_ij = 0, p = 0, Π = 0, no pressure or energy difference to
+            // conduct), so the pair loop is skipped; the result is bitwise the same.
+            let quiescent = !set.active[a] && neighbours.iter().all(|&b| !set.active[b as usize]) && scheme.conduction.is_none();
+            if !quiescent {
+                for &b in neighbours {
+                    pairs += pair(geometry, scheme, set, a, b as usize, &mut acc) as u64;
+                }
             }
-            if G::HAS_SELF_GRADIENT {
+            if G::HAS_SELF_GRADIENT && !quiescent {
+                // The particle's own contribution to its density (j = i).
                 let gs = geometry.self_gradient(&set.x[a], h_a);
                 let vgs = dot(&da.v, &gs);
                 acc.drho += 2.0 * da.m * vgs;
@@ -124,7 +133,12 @@ pub(super) fn compute<const D: usize, G: Geometry<D>>(
                 }
                 acc.du += 2.0 * da.m * da.p_over_rho2 * vgs;
             }
-            let Acc { drho, dv, du, mu_max } = acc;
+            if G::HAS_SOURCE_TERMS && !quiescent {
+                let (src_rho, src_u) = geometry.source_terms(&set.x[a], &da.v, da.rho, da.p);
+                acc.drho += src_rho;
+                acc.du += src_u;
+            }
+            let Acc { drho, dv, du, mu_max, .. } = acc;
             let div_v = -drho / da.rho;
             let denom = h_a * div_v.abs() + da.c + 1.2 * (visc.alpha * da.c + visc.beta * mu_max);
             let time_step = if denom > 0.0 { scheme.cfl * h_a / denom } else { f64::INFINITY };

@@ -6,9 +6,9 @@
 //!
 //! * `Planar<D, K>`: Cartesian space in D = 1, 2, 3 with kernel K (W depends on
 //!   |x_i − x_j| only, so ∂W/∂x_j = −∂W/∂x_i and the seed's equations follow exactly);
-//! * `Spherical`: 1D spherical symmetry, where each particle is a spherical shell and
-//!   the kernel is the 3D kernel integrated over the shell (Omang, Børve & Trulsen 2006).
-//!   There W_ij depends on r_i and r_j separately and the self-term is not zero.
+//! * `Spherical`: 1D spherical symmetry, where each particle is a spherical shell: the
+//!   planar operators with masses per unit area, geometric source terms and a mirror at
+//!   the centre (see `spherical.rs`).
 
 mod planar;
 mod spherical;
@@ -51,6 +51,23 @@ pub trait Geometry<const D: usize>: Copy + Send + Sync + 'static {
     /// Whether a particle interacts with itself through the kernel gradient
     /// (false in planar geometry, where ∇W(0) = 0).
     const HAS_SELF_GRADIENT: bool;
+
+    /// Whether the geometry adds source terms to the density and energy rates.
+    const HAS_SOURCE_TERMS: bool = false;
+
+    /// Mass a particle carries in the pair sums: its mass in planar geometry, its mass
+    /// per unit area m/(4π r²) in spherical geometry [kg or kg/m²].
+    #[inline(always)]
+    fn pair_mass(&self, _x: &[f64; D], mass: f64) -> f64 {
+        mass
+    }
+
+    /// Geometric source terms (Dρ/Dt, Du/Dt) of a particle at x moving with v, with
+    /// density ρ and pressure p (zero in planar geometry).
+    #[inline(always)]
+    fn source_terms(&self, _x: &[f64; D], _v: &[f64; D], _density: f64, _pressure: f64) -> (f64, f64) {
+        (0.0, 0.0)
+    }
 
     /// Self-gradient ∂W(x_i, x_i, h)/∂x_i taken in the first argument only.
     fn self_gradient(&self, xi: &[f64; D], hi: f64) -> [f64; D];

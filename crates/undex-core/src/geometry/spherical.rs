@@ -1,63 +1,36 @@
-//! One-dimensional spherical symmetry with the shell-integrated kernel.
+//! One-dimensional spherical symmetry: the radial Euler equations with their geometric
+//! source terms, discretised with the planar 1D operators of the seed, and a mirror
+//! (reflective) condition at the centre.
 //!
-//! Reference: M. Omang, S. Børve, J. Trulsen, "SPH in spherical and cylindrical
-//! coordinates", J. Comput. Phys. 213 (2006) 391–412, §2: each particle is a spherical
-//! shell of radius r and mass m (the whole shell, kg), and the kernel is the 3D kernel
-//! averaged over that shell. For the 3D cubic spline W₃ this gives, with
-//! G(s) = ∫₀^s s' W₃(s', h) ds' = (3/(2πh)) I(s/h) and I the first moment of the shape
-//! (`CubicSpline::first_moment`):
+//! In spherical symmetry (radius r ≥ 0, radial velocity v):
 //!
-//!   (S1)  W_S(a, b) = [G(a + b) − G(|a − b|)] / (2ab),          a = r_i, b = r_j,
-//!   (S2)  ∂W_S/∂a = [(a + b) W₃(a + b) − (a − b) W₃(|a − b|)] / (2ab) − W_S/a,
-//!   (S3)  ∂W_S/∂b = [(a + b) W₃(a + b) + (a − b) W₃(|a − b|)] / (2ab) − W_S/b.
+//!   (S1)  Dρ/Dt = −ρ ∂v/∂r − 2ρv/r,
+//!   (S2)  Dv/Dt = −(1/ρ) ∂p/∂r,
+//!   (S3)  Du/Dt = −(p/ρ) ∂v/∂r − 2pv/(ρr).
 //!
-//! ρ_i = Σ_j m_j W_S(r_i, r_j) is then exactly the 3D SPH density of a spherically
-//! symmetric particle set. The G(a + b) term is the contribution of the shell's far
-//! side through the origin: no ghost particles are needed at r = 0. W_S is symmetric in
-//! (a, b) but its gradients are not antisymmetric, which is why the pair physics is
-//! written with both ∂W/∂x_i and ∂W/∂x_j (see `docs/spherical_sph.md` for the equations of
-//! motion derived from this density, numbered (S4)–(S6) there). The derivation and
-//! numbering are ours; the paper's own equation numbers are not reproduced here.
+//! Each particle is a shell of mass m at radius r. The radial derivatives are the
+//! seed's planar SPH sums (its continuity, momentum and energy equations, including the
+//! artificial viscosity) taken with the shell's mass per unit area, μ = m/(4π r²), so
+//! that μ/ρ is the shell's radial thickness (S4); the last terms of (S1) and (S3) are
+//! added per particle (S5). The centre r = 0 is a symmetry point: particles within a
+//! kernel support of it are mirrored to −r with reversed velocity (the symmetry-plane
+//! ghosts of `boundary`), which gives ∂p/∂r = 0 and v = 0 at the centre and stops
+//! shells from crossing it. h = η μ/ρ (the shell's thickness times η).
+//!
+//! A first version used the shell-integrated 3D kernel of Omang, Børve & Trulsen
+//! (J. Comput. Phys. 213, 2006, 391–412). It conserves energy exactly, but its kernel
+//! gradients vanish as r → 0 (the shell kernel is even in r), so nothing stops the
+//! innermost shells once they move inward: in the 137 kg charge they crossed r = 0
+//! within 10–450 µs. The source-term form above does not have that defect; its energy
+//! conservation is approximate (measured in the spherical verification cases).
 
 use super::{Geometry, PairGradients};
-use crate::kernel::CubicSpline;
+use crate::kernel::{CubicSpline, Kernel};
 use std::f64::consts::PI;
 
-/// 1D spherical geometry (radius r ≥ 0 in x[0]) with the shell-integrated cubic spline.
+/// 1D spherical geometry (radius r ≥ 0 in x[0]).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Spherical;
-
-/// 3D cubic spline W₃(s, h).
-#[inline(always)]
-fn w3(s: f64, h: f64) -> f64 {
-    3.0 / (2.0 * PI * h * h * h) * CubicSpline::shape(s / h)
-}
-
-/// G(s) = ∫₀^s s' W₃(s', h) ds'.
-#[inline(always)]
-fn g(s: f64, h: f64) -> f64 {
-    3.0 / (2.0 * PI * h) * CubicSpline::first_moment(s / h)
-}
-
-impl Spherical {
-    /// (S1).
-    #[inline(always)]
-    pub fn kernel(a: f64, b: f64, h: f64) -> f64 {
-        (g(a + b, h) - g((a - b).abs(), h)) / (2.0 * a * b)
-    }
-
-    /// (S2) and (S3): (∂W_S/∂a, ∂W_S/∂b).
-    #[inline(always)]
-    pub fn kernel_gradients(a: f64, b: f64, h: f64) -> (f64, f64) {
-        let sum = a + b;
-        let diff = a - b;
-        let inv_2ab = 1.0 / (2.0 * a * b);
-        let w = (g(sum, h) - g(diff.abs(), h)) * inv_2ab;
-        let t_sum = sum * w3(sum, h);
-        let t_diff = diff * w3(diff.abs(), h);
-        ((t_sum - t_diff) * inv_2ab - w / a, (t_sum + t_diff) * inv_2ab - w / b)
-    }
-}
 
 impl Geometry<1> for Spherical {
     fn name(&self) -> &'static str {
@@ -71,31 +44,34 @@ impl Geometry<1> for Spherical {
 
     #[inline(always)]
     fn pair_gradients(&self, xi: &[f64; 1], xj: &[f64; 1], hij: f64) -> Option<PairGradients<1>> {
-        let (a, b) = (xi[0], xj[0]);
-        let d = a - b;
-        if d.abs() >= 2.0 * hij {
-            return None;
-        }
-        let (ga, gb) = Self::kernel_gradients(a, b, hij);
-        let dw_dr = 0.5 * (ga - gb) * d.signum();
-        Some(PairGradients { grad_i: [ga], grad_j: [gb], x_ij: [d], r2: d * d, r: d.abs(), dw_dr })
+        super::Planar::<1, CubicSpline>::new(CubicSpline).pair_gradients(xi, xj, hij)
     }
 
     #[inline(always)]
     fn pair_value(&self, xi: &[f64; 1], xj: &[f64; 1], hij: f64) -> f64 {
-        if (xi[0] - xj[0]).abs() >= 2.0 * hij {
-            return 0.0;
-        }
-        Self::kernel(xi[0], xj[0], hij)
+        Kernel::<1>::value(&CubicSpline, (xi[0] - xj[0]).abs(), hij)
     }
 
-    const HAS_SELF_GRADIENT: bool = true;
+    const HAS_SELF_GRADIENT: bool = false;
 
-    /// ∂W_S(a, b)/∂a at b = a: W₃(2a)/a − G(2a)/(2a³).
+    const HAS_SOURCE_TERMS: bool = true;
+
     #[inline(always)]
-    fn self_gradient(&self, xi: &[f64; 1], hi: f64) -> [f64; 1] {
-        let a = xi[0];
-        [w3(2.0 * a, hi) / a - g(2.0 * a, hi) / (2.0 * a * a * a)]
+    fn self_gradient(&self, _xi: &[f64; 1], _hi: f64) -> [f64; 1] {
+        [0.0]
+    }
+
+    /// (S4): the shell's mass per unit area μ = m/(4π r²) [kg/m²].
+    #[inline(always)]
+    fn pair_mass(&self, x: &[f64; 1], mass: f64) -> f64 {
+        mass / (4.0 * PI * x[0] * x[0])
+    }
+
+    /// (S5): the geometric terms −2ρv/r of (S1) and −2pv/(ρr) of (S3).
+    #[inline(always)]
+    fn source_terms(&self, x: &[f64; 1], v: &[f64; 1], density: f64, pressure: f64) -> (f64, f64) {
+        let f = 2.0 * v[0] / x[0];
+        (-density * f, -pressure / density * f)
     }
 
     #[inline(always)]
@@ -107,7 +83,6 @@ impl Geometry<1> for Spherical {
         4.0 * PI * x[0] * x[0] * coordinate_volume * density
     }
 
-    /// Radial interpolation uses the 1D cubic spline in r (Shepard-normalised by the caller).
     #[inline(always)]
     fn interpolation_kernel(&self, point: &[f64; 1], xj: &[f64; 1], hj: f64) -> f64 {
         CubicSpline::shape((point[0] - xj[0]).abs() / hj) / hj
@@ -118,66 +93,67 @@ impl Geometry<1> for Spherical {
 mod tests {
     use super::*;
 
-    /// Shell average of W₃ by quadrature: ½ ∫₀^π W₃(√(a² + b² − 2ab cos θ)) sin θ dθ.
-    fn shell_average(a: f64, b: f64, h: f64) -> f64 {
-        let n = 20000;
-        let mut s = 0.0;
-        for k in 0..n {
-            let th = PI * (k as f64 + 0.5) / n as f64;
-            let d = (a * a + b * b - 2.0 * a * b * th.cos()).max(0.0).sqrt();
-            s += w3(d, h) * th.sin();
-        }
-        0.5 * s * PI / n as f64
-    }
-
-    /// Reference: (S1) is the average of the 3D kernel over a shell (Omang et al. 2006).
-    /// Measure: midpoint quadrature over the polar angle. Tolerance 1e-5 relative.
+    /// Reference: the exact divergence of a homologous flow v = α r is 3α, so
+    /// Dρ/Dt = −3αρ. Measure: (S1) evaluated by the seed's planar sum with shell masses
+    /// plus (S5), on a uniform set with mirror particles at −r. Tolerance: 1 % relative
+    /// away from the outer edge, including next to the centre (the residual is the
+    /// cubic spline's lattice-sum error at h = 1.5 Δr, 0.4 %; a wrong source term or
+    /// mirror would be off by tens of percent).
     #[test]
-    fn kernel_is_the_shell_average_of_the_3d_kernel() {
-        let h = 1.0;
-        for &(a, b) in &[(0.3, 0.5), (1.0, 1.2), (0.2, 1.9), (5.0, 6.1), (0.05, 0.1), (2.0, 2.0)] {
-            let exact = shell_average(a, b, h);
-            let ws = Spherical::kernel(a, b, h);
-            assert!((ws - exact).abs() < 1e-5 * exact.abs().max(1e-3), "a={a} b={b}: {ws} vs {exact}");
-        }
-    }
-
-    /// Reference: definition of the derivative; (S2), (S3) and the self-gradient vs
-    /// central differences of (S1). Tolerance 1e-6 relative.
-    #[test]
-    fn gradients_match_finite_differences() {
-        let h = 0.7;
-        for &(a, b) in &[(0.3, 0.5), (1.0, 1.2), (0.2, 1.3), (5.0, 6.1), (2.0, 2.0)] {
-            let d: f64 = 1e-6;
-            let fa = (Spherical::kernel(a + d, b, h) - Spherical::kernel(a - d, b, h)) / (2.0 * d);
-            let fb = (Spherical::kernel(a, b + d, h) - Spherical::kernel(a, b - d, h)) / (2.0 * d);
-            let (ga, gb) = Spherical::kernel_gradients(a, b, h);
-            let scale = fa.abs().max(fb.abs()).max(1e-3);
-            assert!((fa - ga).abs() < 1e-6 * scale, "∂a at a={a} b={b}: {ga} vs {fa}");
-            assert!((fb - gb).abs() < 1e-6 * scale, "∂b at a={a} b={b}: {gb} vs {fb}");
-        }
-        let a = 0.4;
-        let d: f64 = 1e-6;
-        let fd = (Spherical::kernel(a + d, a, h) - Spherical::kernel(a - d, a, h)) / (2.0 * d);
-        let gs = Spherical.self_gradient(&[a], h)[0];
-        assert!((fd - gs).abs() < 1e-6 * fd.abs(), "self gradient {gs} vs {fd}");
-    }
-
-    /// Reference: a uniform density ρ = 1 represented by shells r_j = (j + ½)Δr with
-    /// masses 4π r_j² ρ Δr and h = 1.5 Δr. Measure: summation density
-    /// ρ_i = Σ_j m_j W_S(r_i, r_j) incl. the self-term, with no ghost particles at the
-    /// centre. Tolerance: 0.5 % at every particle (the shell kernel reproduces the 3D
-    /// sum; the residual is the usual discretisation error of the cubic spline).
-    #[test]
-    fn uniform_density_is_reproduced_up_to_the_centre() {
-        let dr = 0.01;
+    fn homologous_expansion_has_the_exact_divergence() {
+        let n = 80;
+        let dr = 1.0 / n as f64;
         let h = 1.5 * dr;
-        let n = 100;
-        let r: Vec<f64> = (0..n).map(|j| (j as f64 + 0.5) * dr).collect();
-        let m: Vec<f64> = r.iter().map(|&rj| 4.0 * PI * rj * rj * dr).collect();
+        let alpha = 2.0;
+        let r: Vec<f64> = (0..n).map(|k| (k as f64 + 0.5) * dr).collect();
+        let m: Vec<f64> = r.iter().map(|&ri| 4.0 * PI * ri * ri * dr).collect();
+        let g = Spherical;
+        // Particles and their mirrors at −r (v → −v).
+        let mut all: Vec<(f64, f64, f64)> = Vec::new();
+        for k in 0..n {
+            let mu = g.pair_mass(&[r[k]], m[k]);
+            all.push((r[k], alpha * r[k], mu));
+            all.push((-r[k], -alpha * r[k], mu));
+        }
         for i in 0..n - 5 {
-            let rho: f64 = (0..n).map(|j| m[j] * Spherical::kernel(r[i], r[j], h)).sum();
-            assert!((rho - 1.0).abs() < 5e-3, "rho at r = {} is {rho}", r[i]);
+            let mut drho = 0.0;
+            for &(xj, vj, muj) in &all {
+                if let Some(pg) = g.pair_gradients(&[r[i]], &[xj], h) {
+                    drho += muj * (alpha * r[i] - vj) * pg.grad_i[0];
+                }
+            }
+            let (src, _) = g.source_terms(&[r[i]], &[alpha * r[i]], 1.0, 1.0);
+            let total = drho + src;
+            assert!((total + 3.0 * alpha).abs() < 1e-2 * 3.0 * alpha, "r = {}: Dρ/Dt = {total}", r[i]);
+        }
+    }
+
+    /// Reference: uniform pressure exerts no force. With midpoint shell masses the
+    /// masses per unit area μ = ρ Δr are uniform, the mirror particles make the set
+    /// symmetric about r = 0, and Σ_j μ_j (p/ρ² + p/ρ²) ∂W_ij vanishes by symmetry down
+    /// to the centre. Tolerance: round-off (1e-12 of one neighbour's term).
+    #[test]
+    fn uniform_pressure_is_in_equilibrium_down_to_the_centre() {
+        let n = 40;
+        let dr = 1.0 / n as f64;
+        let h = 1.5 * dr;
+        let g = Spherical;
+        let r: Vec<f64> = (0..n).map(|k| (k as f64 + 0.5) * dr).collect();
+        let mut all = Vec::new();
+        for &rk in &r {
+            let mu = g.pair_mass(&[rk], 4.0 * PI * rk * rk * dr);
+            all.push((rk, mu));
+            all.push((-rk, mu));
+        }
+        for i in 0..n - 4 {
+            let mut a = 0.0;
+            for &(xj, muj) in &all {
+                if let Some(pg) = g.pair_gradients(&[r[i]], &[xj], h) {
+                    a -= muj * 2.0 * pg.grad_i[0];
+                }
+            }
+            let scale = dr / (h * h);
+            assert!(a.abs() < 1e-12 * scale, "r = {}: {a}", r[i]);
         }
     }
 }

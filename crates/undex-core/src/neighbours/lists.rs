@@ -33,7 +33,7 @@ impl NeighbourLists {
             self.slots.resize(n * stride, 0);
             // Fill up to `stride`; count all, so an overflow is detected and retried.
             let overflow = if stride == 0 {
-                self.counts.par_iter_mut().enumerate().with_min_len(512).for_each(|(i, c)| {
+                self.counts.par_iter_mut().enumerate().with_min_len(crate::engine::chunk(n)).for_each(|(i, c)| {
                     let mut k = 0u32;
                     search.for_each_neighbour(x, h, offset + i, |_| k += 1);
                     *c = k;
@@ -44,7 +44,7 @@ impl NeighbourLists {
                     .par_iter_mut()
                     .zip(self.slots.par_chunks_mut(stride))
                     .enumerate()
-                    .with_min_len(512)
+                    .with_min_len(crate::engine::chunk(n))
                     .map(|(i, (c, slots))| {
                         let mut k = 0usize;
                         search.for_each_neighbour(x, h, offset + i, |j| {

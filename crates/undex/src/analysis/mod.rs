@@ -6,9 +6,12 @@ use crate::checkpoint::RunRecord;
 use serde_json::Value;
 use std::path::Path;
 
+pub mod noh;
 pub mod profiles;
+pub mod sedov;
 pub mod slab;
 pub mod sod;
+pub mod underwater;
 
 use crate::case::schema::AnalysisKind;
 
@@ -18,6 +21,9 @@ pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Option<Val
     match spec.kind {
         AnalysisKind::Sod => sod::analyse(case, dir, record).map(Some),
         AnalysisKind::SlabDetonation => slab::analyse(case, dir, record).map(Some),
+        AnalysisKind::Noh => noh::analyse(case, dir, record).map(Some),
+        AnalysisKind::Sedov => sedov::analyse(case, dir, record).map(Some),
+        AnalysisKind::Underwater => underwater::analyse(case, dir, record).map(Some),
         other => Err(format!("analysis {other:?} is not available yet")),
     }
 }

@@ -167,6 +167,12 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
     if spec.case.name.trim().is_empty() {
         return Err(ck.err("case.name", "must not be empty"));
     }
+    if spec.case.name.starts_with('.') || !spec.case.name.chars().all(|c| c.is_ascii_alphanumeric() || "_-.".contains(c)) {
+        return Err(ck.err(
+            "case.name",
+            format!("\"{}\" may contain only letters, digits, '_', '-' and '.' (no '/' or spaces), and not start with '.': it names the default output directory runs/<name>", spec.case.name),
+        ));
+    }
     if spec.case.dimension != 1 {
         return Err(ck.err(
             "case.dimension",
@@ -306,6 +312,9 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
             ));
         }
         let length = r.x_max_m - r.x_min_m;
+        if !length.is_finite() {
+            return Err(ck.err(&format!("region[{i}]"), format!("its length x_max_m − x_min_m is not finite ({length})")));
+        }
         let n = if let Some(n) = r.particles {
             if n == 0 {
                 return Err(ck.err(&f("particles"), "must be at least 1"));
@@ -397,16 +406,32 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
                 _ => return Err(ck.err(&format!("region[{i}]"), "give pressure_pa or specific_energy_j_kg (the material has no default state)")),
             },
         };
+        let state_field = if r.pressure_pa.is_some() { f("pressure_pa") } else { f("specific_energy_j_kg") };
+        let c2 = mat.eos.sound_speed_squared(density, specific_energy);
+        if !specific_energy.is_finite() {
+            return Err(ck.err(&format!("region[{i}]"), format!("the initial specific energy is not finite ({specific_energy} J/kg)")));
+        }
+        if !(c2 > 0.0 && c2.is_finite()) {
+            let given = r.pressure_pa.map(|p| format!("pressure_pa = {p} Pa")).unwrap_or_else(|| format!("specific_energy_j_kg = {specific_energy} J/kg"));
+            return Err(ck.err(
+                &state_field,
+                format!("{given} (specific energy {specific_energy} J/kg at {density} kg/m³) has no real sound speed (c² = {c2:e}) in material \"{}\"", mat.name),
+            ));
+        }
         let length = r.x_max_m - r.x_min_m;
         let mut x0 = r.x_min_m;
         for w in cell_widths(r, length) {
             let x1 = x0 + w;
             let centre = 0.5 * (x0 + x1);
-            let mass = if spherical {
-                density * 4.0 / 3.0 * std::f64::consts::PI * (x1.powi(3) - x0.powi(3))
-            } else {
-                density * w
-            };
+            // Spherical shells get the mass 4π r² ρ Δr of their mid-radius (the shell
+            // the SPH particle stands for): with it the shell-kernel summation density of
+            // a uniform set is within 0.1 % of ρ down to the centre, while the exact
+            // volume (4π/3)(r₁³ − r₀³) makes the innermost particle 10 % too heavy. The
+            // total differs from the exact mass by 1/(4 N²) relative.
+            let mass = if spherical { density * 4.0 * std::f64::consts::PI * centre * centre * w } else { density * w };
+            if !(mass.is_finite() && mass > 0.0 && centre.is_finite()) {
+                return Err(ck.err(&format!("region[{i}]"), format!("a particle at x = {centre} m gets mass {mass}: not a positive finite number (region too large or density too small)")));
+            }
             particles.push(InitialParticle {
                 position: [centre],
                 velocity: [r.velocity_m_s],
@@ -443,10 +468,10 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
             return Err(ck.err(&f("position_m"), format!("{pos} m is inside the particle set [{}, {}] m", extent.0, extent.1)));
         }
         match b.kind {
+            BoundaryKind::Symmetry | BoundaryKind::Free if spherical && b.side == Side::Min => {
+                return Err(ck.err(&f("side"), "in spherical geometry the centre r = 0 is a symmetry point handled by undex; give no boundary on side \"min\""));
+            }
             BoundaryKind::Symmetry => {
-                if spherical && b.side == Side::Min {
-                    return Err(ck.err(&f("kind"), "spherical geometry needs no boundary at r = 0 (the shell kernel includes the centre); remove it"));
-                }
                 let normal = if b.side == Side::Min { [1.0] } else { [-1.0] };
                 boundaries.push(Boundary::Symmetry(SymmetryPlane::new([pos], normal)));
                 if b.side == Side::Min {
@@ -457,6 +482,10 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
             }
             BoundaryKind::Free => {}
         }
+    }
+    if spherical {
+        // The centre: mirror particles at −r (see undex_core::geometry::spherical).
+        boundaries.push(Boundary::Symmetry(SymmetryPlane::new([0.0], [1.0])));
     }
     if let Some(x) = spec.domain.x_min_m {
         lo = ck.finite("domain.x_min_m", x)?;
@@ -477,8 +506,11 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
         if x < extent.0 || x > extent.1 {
             return Err(ck.err(&f, format!("{x} m is outside the material [{}, {}] m", extent.0, extent.1)));
         }
-        if g.name.trim().is_empty() || gauges.iter().any(|o: &Gauge| o.name == g.name) {
-            return Err(ck.err(&format!("gauge[{i}].name"), format!("\"{}\" is empty or used twice", g.name)));
+        if g.name.trim().is_empty() {
+            return Err(ck.err(&format!("gauge[{i}].name"), "must not be empty"));
+        }
+        if let Some(k) = gauges.iter().position(|o: &Gauge| o.name == g.name) {
+            return Err(ck.err(&format!("gauge[{i}].name"), format!("\"{}\" is already the name of gauge[{k}]; gauge names must be unique", g.name)));
         }
         gauges.push(Gauge { name: g.name.clone(), position: x });
     }
@@ -516,8 +548,17 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
                         return Err(ck.err("detonation.initiation", "the real model needs at least one [[detonation.initiation]]"));
                     }
                     let mut initiation = Vec::new();
+                    let (he_lo, he_hi) = spec
+                        .regions
+                        .iter()
+                        .filter(|r| materials.iter().find(|m| m.name == r.material).is_some_and(|m| m.explosive.is_some()))
+                        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), r| (a.min(r.x_min_m), b.max(r.x_max_m)));
                     for (i, g) in d.initiation.iter().enumerate() {
-                        let x = ck.finite(&format!("detonation.initiation[{i}].position_m"), g.position_m)?;
+                        let field = format!("detonation.initiation[{i}].position_m");
+                        let x = ck.finite(&field, g.position_m)?;
+                        if x < he_lo || x > he_hi {
+                            return Err(ck.err(&field, format!("{x} m is outside the explosive [{he_lo}, {he_hi}] m")));
+                        }
                         initiation.push(match g.kind {
                             InitiationKind::Point => Initiation::Point { position: [x] },
                             InitiationKind::Plane => Initiation::Plane { point: [x], normal: [1.0] },

@@ -18,8 +18,11 @@ pub fn parse_case_text(path: &Path, text: &str, overrides: &[String]) -> Result<
     match toml::from_str::<CaseFile>(&effective) {
         Ok(case) => Ok((effective, case)),
         Err(e) => {
-            let mut err = InputError::new(path, None, e.message().trim().to_string());
-            err.line = e.span().map(|s| line_of(&effective, s.start));
+            let line = e.span().map(|s| line_of(&effective, s.start));
+            let field = e.span().and_then(|s| path_at(&effective, s.start)).or_else(|| line.and_then(|l| path_on_line(&effective, l)));
+            let message = explain(field.as_deref(), e.message().trim());
+            let mut err = InputError::new(path, field.as_deref(), message);
+            err.line = line;
             if !overrides.is_empty() {
                 err.message.push_str(" (in the case as modified by --set)");
             }
@@ -47,6 +50,9 @@ pub fn apply_overrides(path: &Path, text: &str, overrides: &[String]) -> Result<
         }
         let value: toml_edit::Value = value.parse().unwrap_or_else(|_| toml_edit::Value::from(value));
         let parts = split_path(key);
+        if parts.is_empty() {
+            return Err(bad("empty key".to_string()));
+        }
         let mut table: &mut dyn toml_edit::TableLike = doc.as_table_mut();
         let mut i = 0;
         loop {
@@ -121,5 +127,114 @@ mod tests {
         assert!(e.message.contains("index 3 is out of range"), "{e}");
         let e = apply_overrides(Path::new("t.toml"), text, &["novalue".into()]).unwrap_err();
         assert!(e.message.contains("expected key=value"), "{e}");
+    }
+}
+
+/// Allowed values of the enumerations, by key name (for messages).
+const ENUMS: &[(&str, &str)] = &[
+    ("geometry", "\"planar\", \"spherical\""),
+    ("model", "\"real\", \"artificial\" (detonation); \"monaghan\" (viscosity); \"none\", \"price2008\" (conduction)"),
+    ("burn", "\"instant\", \"ramp\", \"ramp_beta\""),
+    ("kind", "\"symmetry\", \"free\" (boundary); \"point\", \"plane\" (initiation); \"sod\", \"slab_detonation\", \"underwater\", \"noh\", \"sedov\" (analysis)"),
+    ("side", "\"min\", \"max\""),
+    ("from", "\"min\", \"max\""),
+    ("density", "\"continuity\", \"summation\""),
+    ("smoothing_length", "\"variable\", \"constant\""),
+    ("eos", "\"ideal_gas\", \"jwl\", \"water_polynomial\""),
+];
+
+/// Make serde's wording readable for a case-file author.
+fn explain(field: Option<&str>, message: &str) -> String {
+    let last = field.and_then(|f| f.rsplit('.').next()).unwrap_or("");
+    let last = last.split('[').next().unwrap_or(last);
+    if message.contains("wanted string or table") {
+        let allowed = ENUMS.iter().find(|(k, _)| *k == last).map(|(_, v)| *v).unwrap_or("see docs/case-files.md");
+        return format!("expected a quoted string; allowed: {allowed}");
+    }
+    if message.contains("invalid type: map, expected a sequence") {
+        return format!("expected an array of tables: write [[{last}]] (double brackets) for each entry, not [{last}]");
+    }
+    if message.contains("as i128, expected u64") || message.contains("expected u64") {
+        return format!("{message} (a whole number from 0 to 18446744073709551615 is allowed here)");
+    }
+    message.to_string()
+}
+
+/// Dotted path of the key written on 1-based `line`, from the table headers above it
+/// (for errors whose position the TOML parser could not map to a key).
+fn path_on_line(text: &str, line: usize) -> Option<String> {
+    let mut table = String::new();
+    let mut counts: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
+    for (k, l) in text.lines().enumerate() {
+        let t = l.trim();
+        if let Some(name) = t.strip_prefix("[[").and_then(|r| r.split("]]").next()) {
+            let c = counts.entry(name.trim().to_string()).or_insert(0);
+            table = format!("{}[{}]", name.trim(), *c);
+            *c += 1;
+        } else if let Some(name) = t.strip_prefix('[').and_then(|r| r.split(']').next()) {
+            // a sub-table of the last array entry keeps its index (region[0].grading)
+            let name = name.trim();
+            let parent = table.split('[').next().unwrap_or("");
+            table = match name.strip_prefix(parent).and_then(|r| r.strip_prefix('.')) {
+                Some(sub) if !parent.is_empty() && table.contains('[') => format!("{}.{sub}", table.split('.').next().unwrap_or("")),
+                _ => name.to_string(),
+            };
+        }
+        if k + 1 == line {
+            let key = t.split('=').next()?.trim();
+            if key.is_empty() || key.starts_with('[') || key.starts_with('#') {
+                return (!table.is_empty()).then_some(table);
+            }
+            return Some(if table.is_empty() { key.to_string() } else { format!("{table}.{key}") });
+        }
+    }
+    None
+}
+
+/// Dotted path (`region[1].x_max_m`) of the deepest key, value or table whose span holds `pos`.
+fn path_at(text: &str, pos: usize) -> Option<String> {
+    let doc = text.parse::<toml_edit::Document<String>>().ok()?;
+    let mut best = None;
+    walk(doc.as_table(), "", pos, &mut best);
+    best
+}
+
+fn holds(span: Option<std::ops::Range<usize>>, pos: usize) -> bool {
+    span.is_some_and(|s| s.start <= pos && pos < s.end.max(s.start + 1))
+}
+
+fn walk(t: &dyn toml_edit::TableLike, prefix: &str, pos: usize, best: &mut Option<String>) {
+    for (k, _) in t.iter() {
+        let Some((key, item)) = t.get_key_value(k) else { continue };
+        let path = if prefix.is_empty() { k.to_string() } else { format!("{prefix}.{k}") };
+        if holds(key.span(), pos) {
+            *best = Some(path.clone());
+        }
+        match item {
+            toml_edit::Item::Value(v) => {
+                if holds(v.span(), pos) {
+                    *best = Some(path.clone());
+                }
+                if let Some(it) = v.as_inline_table() {
+                    walk(it, &path, pos, best);
+                }
+            }
+            toml_edit::Item::Table(tb) => {
+                if holds(tb.span(), pos) {
+                    *best = Some(path.clone());
+                }
+                walk(tb, &path, pos, best);
+            }
+            toml_edit::Item::ArrayOfTables(a) => {
+                for (i, tb) in a.iter().enumerate() {
+                    let p = format!("{path}[{i}]");
+                    if holds(tb.span(), pos) {
+                        *best = Some(p.clone());
+                    }
+                    walk(tb, &p, pos, best);
+                }
+            }
+            toml_edit::Item::None => {}
+        }
     }
 }

@@ -1,0 +1,130 @@
+//! Sedov–Taylor point-blast check (spherical, ν = 3): the run against the exact
+//! self-similar solution (`undex_core::reference::sedov`).
+//!
+//! E is `analysis.blast_energy_j`; ρ0 is the density of the outermost region and γ that
+//! of the case's ideal gas. The energy the case actually deposits, Σ m_i u_i over the
+//! initial particles (the core's E plus the cold ambient's p0 V/(γ − 1)), is reported
+//! next to E so that a case whose core does not hold E is caught. Measured at every
+//! output time t > 0, each with its reference:
+//! * shock radius: the outermost r where ρ crosses half-way between ρ0 and the peak
+//!   density of the profile (scanning inward from the outer edge, linear interpolation)
+//!   vs R(t) = ξ0 (E t²/ρ0)^(1/5);
+//! * peak density vs the strong-shock value ρ0 (γ + 1)/(γ − 1);
+//! * L1 density error: mean over the particles with r ≤ 1.2 R(t) of |ρ − ρ_exact(r, t)|
+//!   (nothing near the centre is excluded).
+//!
+//! Energy conservation of the run is summary.json's "conservation".
+
+use super::noh::{ideal_gas_gamma, outermost_crossing};
+use super::profiles::{read_profile, Profile};
+use crate::case::Case;
+use crate::checkpoint::RunRecord;
+use serde_json::{json, Value};
+use std::path::Path;
+use undex_core::reference::sedov::Sedov;
+
+/// Radius, as a multiple of R(t), up to which the L1 error is measured.
+pub const L1_RADIUS_OVER_SHOCK: f64 = 1.2;
+
+/// The exact solution of the case and its blast energy E [J].
+pub fn exact_solution(case: &Case) -> Result<Sedov, String> {
+    let gamma = ideal_gas_gamma(case)?;
+    let e = case
+        .spec
+        .analysis
+        .as_ref()
+        .and_then(|a| a.blast_energy_j)
+        .ok_or("the Sedov analysis needs analysis.blast_energy_j")?;
+    let outer = case
+        .spec
+        .regions
+        .iter()
+        .max_by(|a, b| a.x_max_m.total_cmp(&b.x_max_m))
+        .ok_or("the case has no region")?;
+    let rho0 = outer.density_kg_m3.ok_or("the Sedov analysis needs region density_kg_m3")?;
+    Sedov::new(3, gamma, e, rho0)
+}
+
+/// Mean of |ρ − ρ_exact| over the particles with r ≤ r_max, and their count.
+pub fn l1_density(p: &Profile, exact: &Sedov, r_max: f64) -> (f64, usize) {
+    let (mut sum, mut n) = (0.0, 0usize);
+    for (&r, &rho) in p.x.iter().zip(&p.density) {
+        if r <= r_max {
+            sum += (rho - exact.sample(r, p.time).density).abs();
+            n += 1;
+        }
+    }
+    (if n > 0 { sum / n as f64 } else { f64::NAN }, n)
+}
+
+fn measure(p: &Profile, exact: &Sedov, rho0: f64) -> Value {
+    let t = p.time;
+    let r_exact = exact.shock_radius(t);
+    let g = exact.gamma();
+    let jump = rho0 * (g + 1.0) / (g - 1.0);
+    let (mut peak, mut peak_r) = (f64::NEG_INFINITY, f64::NAN);
+    for (&r, &rho) in p.x.iter().zip(&p.density) {
+        if rho > peak {
+            peak = rho;
+            peak_r = r;
+        }
+    }
+    let shock = outermost_crossing(&p.x, &p.density, 0.5 * (rho0 + peak));
+    let r_max = L1_RADIUS_OVER_SHOCK * r_exact;
+    let (l1, n) = l1_density(p, exact, r_max);
+    json!({
+        "time_s": t,
+        "shock_radius_m": shock,
+        "exact_shock_radius_m": r_exact,
+        "shock_radius_relative_error": shock.map(|s| (s - r_exact) / r_exact),
+        "peak_density_kg_m3": peak,
+        "peak_radius_m": peak_r,
+        "exact_peak_density_kg_m3": jump,
+        "peak_density_over_exact": peak / jump,
+        "l1_density": l1,
+        "l1_radius_m": r_max,
+        "l1_particles": n,
+        "centre": {
+            "radius_m": p.x.first(),
+            "density_kg_m3": p.density.first(),
+            "pressure_pa": p.pressure.first(),
+            "exact_pressure_pa": exact.sample(0.0, t).pressure,
+        },
+    })
+}
+
+pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, String> {
+    let exact = exact_solution(case)?;
+    let e = case.spec.analysis.as_ref().and_then(|a| a.blast_energy_j).unwrap_or(f64::NAN);
+    let rho0 = case.spec.regions.iter().max_by(|a, b| a.x_max_m.total_cmp(&b.x_max_m)).and_then(|r| r.density_kg_m3).unwrap_or(f64::NAN);
+    let deposited: f64 = case.particles.iter().map(|p| p.mass * p.specific_energy).sum();
+    let mut per_time = Vec::new();
+    for (t, path) in &record.profiles {
+        if *t <= 0.0 {
+            continue;
+        }
+        let p = read_profile(&dir.join(path), *t)?;
+        per_time.push(measure(&p, &exact, rho0));
+    }
+    let last = per_time.last().cloned().ok_or("no profile after t = 0 was written")?;
+    Ok(json!({
+        "reference": "exact Sedov-Taylor self-similar solution, spherical (nu = 3)",
+        "gamma": exact.gamma(),
+        "xi0": exact.xi0(),
+        "blast_energy_j": e,
+        "initial_internal_energy_j": deposited,
+        "initial_energy_over_blast_energy": deposited / e,
+        "particles": case.particles.len(),
+        "time_s": last["time_s"],
+        "l1_density": last["l1_density"],
+        "l1_radius_m": last["l1_radius_m"],
+        "shock_radius_m": last["shock_radius_m"],
+        "exact_shock_radius_m": last["exact_shock_radius_m"],
+        "shock_radius_relative_error": last["shock_radius_relative_error"],
+        "peak_density_kg_m3": last["peak_density_kg_m3"],
+        "exact_peak_density_kg_m3": last["exact_peak_density_kg_m3"],
+        "peak_density_over_exact": last["peak_density_over_exact"],
+        "energy_conservation": "see summary.json \"conservation\"",
+        "by_time": per_time,
+    }))
+}

@@ -1,0 +1,148 @@
+//! Underwater explosion check: pulse analysis at every gauge (peak, arrival, decay
+//! constant θ, impulse and energy flux density, the definitions of Cole 1948), the
+//! empirical laws for spherical TNT charges (Cole's similitude within its validity range;
+//! Penney–Dasgupta as the seed writes it), and, for the artificial model, the exact
+//! Riemann problem at the products–water interface (its contact pressure is the first
+//! water shock pressure, before any wave returns).
+
+use crate::case::schema::{DetonationKind, GeometryKind};
+use crate::case::Case;
+use crate::checkpoint::RunRecord;
+use serde_json::{json, Value};
+use std::path::Path;
+use undex_core::eos::{Eos, EquationOfState};
+use undex_core::gauge_analysis::analyse_pulse;
+use undex_core::reference::riemann_general::{solve_riemann, Side};
+use undex_core::reference::underwater_empirical::{cole, cole_validity, penney_dasgupta_peak_pressure};
+
+/// Water's reference density [kg/m³] and sound speed [m/s] from its EOS.
+fn water_impedance(case: &Case) -> Result<(f64, f64, Eos), String> {
+    for m in &case.materials {
+        if let Eos::WaterPolynomial(w) = &m.eos {
+            return Ok((w.rho0, m.eos.sound_speed_squared(w.rho0, 0.0).sqrt(), m.eos.clone()));
+        }
+    }
+    Err("the case has no water".into())
+}
+
+/// Charge size a [m] and, for a sphere, mass W [kg].
+pub fn charge(case: &Case) -> Result<(f64, Option<f64>), String> {
+    let (_, ex) = super::slab::explosive(case)?;
+    let spec = case.spec.analysis.as_ref();
+    let he = case.materials.iter().find(|m| m.explosive.is_some()).map(|m| m.name.clone()).unwrap_or_default();
+    let region = case.spec.regions.iter().find(|r| r.material == he).ok_or("no explosive region")?;
+    let a = spec.and_then(|s| s.charge_size_m).unwrap_or(region.x_max_m - region.x_min_m);
+    let w = match case.geometry() {
+        GeometryKind::Spherical => Some(spec.and_then(|s| s.charge_mass_kg).unwrap_or(4.0 / 3.0 * std::f64::consts::PI * a.powi(3) * ex.density)),
+        GeometryKind::Planar => None,
+    };
+    Ok((a, w))
+}
+
+/// The exact interface Riemann problem of the artificial model.
+pub fn interface_riemann(case: &Case) -> Result<undex_core::reference::riemann_general::RiemannSolution, String> {
+    let (jwl, ex) = super::slab::explosive(case)?;
+    let (rho_w, _, water) = water_impedance(case)?;
+    let left = Side { eos: Eos::Jwl(jwl), density: ex.density, velocity: 0.0, specific_energy: ex.specific_energy };
+    let right = Side { eos: water, density: rho_w, velocity: 0.0, specific_energy: 0.0 };
+    solve_riemann(&left, &right)
+}
+
+fn opt(v: Option<f64>) -> Value {
+    match v {
+        Some(x) if x.is_finite() => json!(x),
+        _ => Value::Null,
+    }
+}
+
+pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, String> {
+    let _ = dir;
+    let (rho_w, c_w, _) = water_impedance(case)?;
+    let (a, w) = charge(case)?;
+    let model = case.spec.detonation.as_ref().map(|d| d.model).ok_or("no detonation")?;
+    let mut gauges = Vec::new();
+    for (k, g) in case.gauges.iter().enumerate() {
+        let r_over_a = g.position / a;
+        let pulse = analyse_pulse(&record.gauge_time, &record.gauge_pressure[k], rho_w, c_w);
+        let mut entry = json!({
+            "name": g.name,
+            "position_m": g.position,
+            "r_over_a": r_over_a,
+            "peak_pressure_pa": opt(pulse.map(|p| p.peak_pressure)),
+            "peak_time_s": opt(pulse.map(|p| p.peak_time)),
+            "arrival_time_s": opt(pulse.map(|p| p.arrival_time)),
+            "decay_time_s": opt(pulse.and_then(|p| p.decay_time)),
+            "impulse_pa_s": opt(pulse.map(|p| p.impulse)),
+            "energy_flux_j_m2": opt(pulse.map(|p| p.energy_flux)),
+            "window_end_s": opt(pulse.map(|p| p.window_end)),
+            "window_truncated": pulse.map(|p| p.window_truncated),
+        });
+        if let Some(w) = w {
+            let c = cole(w, g.position);
+            let valid = cole_validity(w, g.position);
+            let pd = penney_dasgupta_peak_pressure(w, g.position);
+            entry["penney_dasgupta_peak_pa"] = opt(pd);
+            entry["cole_valid"] = json!(valid);
+            if valid {
+                if let (Some(c), Some(p)) = (c, pulse) {
+                    entry["cole"] = json!({
+                        "peak_pressure_pa": c.peak_pressure,
+                        "decay_time_s": c.decay_time,
+                        "impulse_pa_s": c.impulse,
+                        "energy_flux_j_m2": c.energy_flux_density,
+                        "peak_deviation": (p.peak_pressure - c.peak_pressure) / c.peak_pressure,
+                    });
+                }
+            }
+            if let (Some(pd), Some(p)) = (pd, pulse) {
+                entry["peak_over_penney_dasgupta"] = json!(p.peak_pressure / pd);
+            }
+        }
+        gauges.push(entry);
+    }
+    let mut out = json!({
+        "model": format!("{model:?}").to_lowercase(),
+        "reference": "pulse definitions of Cole (1948); Cole's similitude and Penney-Dasgupta for spherical TNT",
+        "charge_size_m": a,
+        "charge_mass_kg": w,
+        "water_density_kg_m3": rho_w,
+        "water_sound_speed_m_s": c_w,
+        "gauges": gauges,
+    });
+    if model == DetonationKind::Artificial {
+        let rs = interface_riemann(case)?;
+        // First water shock: at the first gauge at least 0.2 a into the water, the peak
+        // between the shock's arrival and half the time the contact needs to get there
+        // (the contact carries the SPH interface blip; the wave reflected from the
+        // initiation end comes much later).
+        let first = case
+            .gauges
+            .iter()
+            .enumerate()
+            .filter(|(_, g)| g.position / a >= 1.2 - 1e-9)
+            .min_by(|x, y| x.1.position.total_cmp(&y.1.position));
+        let measured = first.and_then(|(k, g)| {
+            let p = analyse_pulse(&record.gauge_time, &record.gauge_pressure[k], rho_w, c_w)?;
+            let t_contact = (g.position - a) / rs.velocity.max(1e-30);
+            let t_end = p.arrival_time + 0.5 * (t_contact - p.arrival_time).max(0.0);
+            let peak = record
+                .gauge_time
+                .iter()
+                .zip(&record.gauge_pressure[k])
+                .filter(|(t, _)| **t >= p.arrival_time && **t <= t_end)
+                .map(|(_, &v)| v)
+                .fold(f64::NEG_INFINITY, f64::max);
+            Some(peak)
+        });
+        out["interface_riemann"] = json!({
+            "reference": "exact Riemann problem: products at rest at (rho0, E0) against water at rest",
+            "contact_pressure_pa": rs.pressure,
+            "contact_velocity_m_s": rs.velocity,
+            "water_shock_speed_m_s": rs.right_shock_speed,
+            "gauge": first.map(|(_, g)| g.name.clone()),
+            "first_water_shock_pressure_pa": opt(measured),
+            "relative_error": opt(measured.map(|m| (m - rs.pressure) / rs.pressure)),
+        });
+    }
+    Ok(out)
+}

@@ -1,0 +1,143 @@
+//! The paper's claims, one by one, checked against what undex measured. Each verdict is
+//! computed from the runs' key numbers with the criterion written next to it; nothing
+//! is hard-coded.
+
+use super::{find, key, Done};
+use serde_json::{json, Value};
+
+fn gauges(d: &Done) -> Vec<(f64, f64, f64)> {
+    // (R/a, peak pressure, arrival time)
+    key(d)["gauges"]
+        .as_array()
+        .map(|a| {
+            a.iter()
+                .filter_map(|g| Some((g["r_over_a"].as_f64()?, g["peak_pressure_pa"].as_f64()?, g["arrival_time_s"].as_f64().unwrap_or(f64::NAN))))
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+/// Ratios p_m(real)/p_m(artificial) per gauge: (R/a, ratio).
+pub fn ratios(done: &[Done], study: &str) -> Vec<(f64, f64)> {
+    let (Some(r), Some(a)) = (find(done, study, "real"), find(done, study, "artificial")) else { return Vec::new() };
+    gauges(r).iter().zip(gauges(a).iter()).map(|(x, y)| (x.0, x.1 / y.1)).collect()
+}
+
+/// Smallest R/a beyond which every gauge has |ratio − 1| < tol.
+pub fn agreement_distance(ratios: &[(f64, f64)], tol: f64) -> Option<f64> {
+    let mut d = None;
+    for (k, &(ra, _)) in ratios.iter().enumerate() {
+        if ratios[k..].iter().all(|&(_, q)| (q - 1.0).abs() < tol) {
+            d = Some(ra);
+            break;
+        }
+    }
+    d
+}
+
+fn verdict(ok: Option<bool>) -> &'static str {
+    match ok {
+        Some(true) => "holds",
+        Some(false) => "does not hold",
+        None => "not measured",
+    }
+}
+
+pub fn evaluate(done: &[Done]) -> Vec<Value> {
+    let mut out = Vec::new();
+    // 1. CJ convergence
+    if let Some(d) = find(done, "slab_detonation", "real") {
+        let k = key(d);
+        let q = k["final_peak_over_cj"].as_f64();
+        let first = k["fronts"].as_array().and_then(|f| f.first()).and_then(|f| f["peak_over_cj"].as_f64());
+        out.push(json!({
+            "claim": "With the process of the detonation, the detonation pressure converges to the C-J pressure",
+            "criterion": "front peak pressure within 5 % of p_CJ by 14 µs (4000 particles)",
+            "measured": match (first, q) {
+                (Some(a), Some(b)) => format!("front peak / p_CJ = {a:.3} at 1 µs, {b:.3} at {:.0} µs", k["final_time_s"].as_f64().unwrap_or(0.0) * 1e6),
+                _ => "no front found".into(),
+            },
+            "verdict": verdict(q.map(|q| (q - 1.0).abs() <= 0.05)),
+        }));
+    }
+    // 2. Artificial initial pressure
+    if let Some(d) = find(done, "slab_detonation", "artificial") {
+        let k = key(d);
+        let (lo, hi) = (k["initial_pressure_min_pa"].as_f64(), k["initial_pressure_max_pa"].as_f64());
+        out.push(json!({
+            "claim": "The artificial model's initial pressure (JWL at rho/rho0 = 1) is around 8.3759e9 Pa",
+            "criterion": "every charge particle within 1e-4 of 8.3759e9 Pa at t = 0, at rest",
+            "measured": format!("{:.5e} to {:.5e} Pa, max speed {} m/s", lo.unwrap_or(f64::NAN), hi.unwrap_or(f64::NAN), k["initial_max_speed_m_s"]),
+            "verdict": verdict(lo.zip(hi).map(|(a, b)| (a / 8.3759e9 - 1.0).abs() < 1e-4 && (b / 8.3759e9 - 1.0).abs() < 1e-4)),
+        }));
+    }
+    // 3. Near-field peaks higher with the real model
+    for (study, what) in [("slab_in_water", "slab"), ("sphere", "sphere")] {
+        let q = ratios(done, study);
+        let near: Vec<&(f64, f64)> = q.iter().filter(|(ra, _)| *ra <= 2.0 + 1e-9).collect();
+        if !near.is_empty() {
+            let min = near.iter().map(|x| x.1).fold(f64::INFINITY, f64::min);
+            let max = near.iter().map(|x| x.1).fold(f64::NEG_INFINITY, f64::max);
+            out.push(json!({
+                "claim": format!("Near the charge the real model gives much higher peak pressures than the artificial one ({what})"),
+                "criterion": "p_m(real) / p_m(artificial) > 1 at every gauge with R/a <= 2",
+                "measured": format!("ratio {min:.2} to {max:.2} for R/a <= 2"),
+                "verdict": verdict(Some(min > 1.0)),
+            }));
+        }
+    }
+    // 4. Earlier arrival at R/a = 2.5 (slab)
+    if let (Some(r), Some(a)) = (find(done, "slab_in_water", "real"), find(done, "slab_in_water", "artificial")) {
+        let at = |d: &Done| gauges(d).into_iter().find(|g| (g.0 - 2.5).abs() < 1e-6).map(|g| g.2);
+        if let (Some(tr), Some(ta)) = (at(r), at(a)) {
+            out.push(json!({
+                "claim": "At R/a = 2.5 the shock of the real model arrives slightly earlier than that of the artificial model (slab)",
+                "criterion": "arrival time (first half-peak crossing) real < artificial",
+                "measured": format!("real {:.2} µs, artificial {:.2} µs (difference {:.2} µs)", tr * 1e6, ta * 1e6, (ta - tr) * 1e6),
+                "verdict": verdict(Some(tr < ta)),
+            }));
+        }
+    }
+    // 5. Little difference beyond 8-10 charge sizes
+    for (study, what) in [("slab_in_water", "charge lengths"), ("sphere", "charge radii")] {
+        let q = ratios(done, study);
+        if q.is_empty() {
+            continue;
+        }
+        let far: Vec<&(f64, f64)> = q.iter().filter(|(ra, _)| *ra >= 10.0 - 1e-9).collect();
+        let worst = far.iter().map(|x| (x.1 - 1.0).abs()).fold(0.0, f64::max);
+        let d5 = agreement_distance(&q, 0.05);
+        out.push(json!({
+            "claim": format!("Beyond 8-10 {what} the two models differ little"),
+            "criterion": "|p_m(real)/p_m(artificial) − 1| < 5 % at every gauge with R/a >= 10",
+            "measured": format!("largest difference {:.1} % for R/a >= 10; within 5 % for R/a >= {}", worst * 100.0, d5.map(|d| format!("{d}")).unwrap_or("— (never)".into())),
+            "verdict": verdict(if far.is_empty() { None } else { Some(worst < 0.05) }),
+        }));
+    }
+    // 6./7. Sphere against Cole and Penney-Dasgupta
+    for model in ["real", "artificial"] {
+        let Some(d) = find(done, "sphere", model) else { continue };
+        let g = key(d)["gauges"].as_array().cloned().unwrap_or_default();
+        let cole: Vec<(f64, f64)> = g
+            .iter()
+            .filter(|x| x["r_over_a"].as_f64().unwrap_or(0.0) > 10.0 && x["cole_valid"].as_bool() == Some(true))
+            .filter_map(|x| Some((x["r_over_a"].as_f64()?, x["cole"]["peak_deviation"].as_f64()?)))
+            .collect();
+        let worst = cole.iter().map(|x| x.1.abs()).fold(0.0, f64::max);
+        out.push(json!({
+            "claim": format!("For R/a > 10 the SPH peak pressures agree well with the experimental data (Cole) — {model} model"),
+            "criterion": "|p_m / p_Cole − 1| <= 15 % at every gauge with R/a > 10 inside Cole's validity range",
+            "measured": format!("deviation {} (largest {:.1} %)", cole.iter().map(|(ra, dv)| format!("{:+.1} % at {ra}", dv * 100.0)).collect::<Vec<_>>().join(", "), worst * 100.0),
+            "verdict": verdict(if cole.is_empty() { None } else { Some(worst <= 0.15) }),
+        }));
+        let pd: Vec<(f64, f64)> = g.iter().filter_map(|x| Some((x["r_over_a"].as_f64()?, x["peak_over_penney_dasgupta"].as_f64()?))).collect();
+        let below: Vec<String> = pd.iter().filter(|x| x.1 <= 1.0).map(|x| format!("{}", x.0)).collect();
+        out.push(json!({
+            "claim": format!("The SPH peak pressure curve lies above the Penney-Dasgupta curve — {model} model"),
+            "criterion": "p_m / p_PD > 1 at every gauge",
+            "measured": format!("p_m/p_PD from {:.2} to {:.2}{}", pd.iter().map(|x| x.1).fold(f64::INFINITY, f64::min), pd.iter().map(|x| x.1).fold(f64::NEG_INFINITY, f64::max), if below.is_empty() { String::new() } else { format!("; below at R/a = {}", below.join(", ")) }),
+            "verdict": verdict(if pd.is_empty() { None } else { Some(below.is_empty()) }),
+        }));
+    }
+    out
+}

@@ -1,0 +1,210 @@
+//! `undex reproduce`: the whole study of the seed paper (Liu, Liu, Lam & Zong 2003) —
+//! the TNT slab detonation, the slab in water and the 137 kg sphere, each with the real
+//! and the artificial detonation model — with its figures (the paper's Figs. 1–6 and
+//! more) and a report (`report.md`) that puts every key number next to its reference and
+//! checks the paper's claims one by one.
+//!
+//! The runs are independent, so they run side by side (one per core), each on one
+//! thread; results do not depend on how they are scheduled.
+
+mod claims;
+mod figures;
+mod report;
+
+use crate::case::{build::build_case, load::parse_case_text, Case};
+use crate::run::{run_case, RunOptions, RunOutcome, RunStatus};
+use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+use std::time::Instant;
+
+/// The paper's three cases (embedded so `undex reproduce` works from any directory).
+pub const SLAB_DETONATION: &str = include_str!("../../../../cases/liu2003/tnt_slab_detonation/case.toml");
+pub const SLAB_IN_WATER: &str = include_str!("../../../../cases/liu2003/tnt_slab_in_water/case.toml");
+pub const SPHERE: &str = include_str!("../../../../cases/liu2003/tnt_sphere_137kg/case.toml");
+
+/// One run of the study.
+#[derive(Clone, Debug)]
+pub struct Job {
+    /// "slab_detonation", "slab_in_water" or "sphere".
+    pub study: &'static str,
+    /// "real" or "artificial".
+    pub model: &'static str,
+    pub case_path: &'static str,
+    pub case_text: &'static str,
+    pub overrides: Vec<String>,
+}
+
+impl Job {
+    pub fn label(&self) -> String {
+        format!("{}/{}", self.study, self.model)
+    }
+}
+
+/// Coarse versions of the cases for `--quick` (seconds in all; for tests and a first look).
+fn quick_overrides(study: &str) -> Vec<String> {
+    match study {
+        "slab_detonation" => vec!["region[0].particles=400".into(), "time.output_interval_s=2e-6".into()],
+        "slab_in_water" => vec![
+            "region[0].particles=100".into(),
+            "region[1].grading.first_spacing_m=1e-3".into(),
+            "region[1].grading.growth=1.04".into(),
+            "region[1].grading.max_spacing_m=1e-2".into(),
+            "time.end_s=4e-4".into(),
+        ],
+        "sphere" => vec![
+            "region[0].particles=50".into(),
+            "region[1].grading.first_spacing_m=5.4347e-3".into(),
+            "region[1].grading.growth=1.04".into(),
+            "region[1].grading.max_spacing_m=0.2".into(),
+            "time.end_s=4e-3".into(),
+        ],
+        _ => Vec::new(),
+    }
+}
+
+/// The six runs.
+pub fn jobs(quick: bool) -> Vec<Job> {
+    let cases: [(&'static str, &'static str, &'static str); 3] = [
+        ("slab_detonation", "cases/liu2003/tnt_slab_detonation/case.toml", SLAB_DETONATION),
+        ("slab_in_water", "cases/liu2003/tnt_slab_in_water/case.toml", SLAB_IN_WATER),
+        ("sphere", "cases/liu2003/tnt_sphere_137kg/case.toml", SPHERE),
+    ];
+    let mut out = Vec::new();
+    for (study, path, text) in cases {
+        for model in ["real", "artificial"] {
+            let mut overrides = vec![format!("detonation.model={model}")];
+            if quick {
+                overrides.extend(quick_overrides(study));
+            }
+            out.push(Job { study, model, case_path: path, case_text: text, overrides });
+        }
+    }
+    out
+}
+
+/// A finished run.
+pub struct Done {
+    pub job: Job,
+    pub case: Case,
+    pub outcome: RunOutcome,
+    pub dir: PathBuf,
+}
+
+/// Run the whole study into `out` (prepared, empty). Returns the process exit code.
+pub fn command(out: &Path, quick: bool, jobs_wanted: Option<usize>, show_progress: bool, interrupt: Option<crate::run::InterruptFlag>) -> i32 {
+    let start = Instant::now();
+    let all = jobs(quick);
+    // Check every case before running anything.
+    let mut cases = Vec::new();
+    for j in &all {
+        let path = Path::new(j.case_path);
+        match parse_case_text(path, j.case_text, &j.overrides).and_then(|(t, f)| build_case(path, t, f)) {
+            Ok(c) => cases.push(c),
+            Err(e) => {
+                eprintln!("error: {e}");
+                return crate::cli::EXIT_BAD_INPUT;
+            }
+        }
+    }
+    let workers = jobs_wanted.unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1)).clamp(1, all.len());
+    let multi = MultiProgress::with_draw_target(if show_progress { ProgressDrawTarget::stderr_with_hz(5) } else { ProgressDrawTarget::hidden() });
+    let overall = multi.add(ProgressBar::new(all.len() as u64));
+    overall.set_style(ProgressStyle::with_template("reproduce {bar:30.green/white} {pos}/{len} runs [{elapsed_precise}, ETA {eta}] {msg}").expect("template"));
+    overall.set_message(format!("{workers} at a time"));
+    let next = AtomicUsize::new(0);
+    let results: Mutex<Vec<Option<Result<Done, String>>>> = Mutex::new((0..all.len()).map(|_| None).collect());
+    std::thread::scope(|s| {
+        for _ in 0..workers {
+            s.spawn(|| loop {
+                let k = next.fetch_add(1, Ordering::SeqCst);
+                if k >= all.len() {
+                    break;
+                }
+                let job = &all[k];
+                let case = cases[k].clone();
+                let dir = out.join(format!("{}_{}", job.study, job.model));
+                let bar = multi.insert_before(&overall, ProgressBar::new(1));
+                let r = (|| {
+                    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+                    let opts = RunOptions {
+                        out_dir: dir.clone(),
+                        threads: Some(1),
+                        checkpoint_every: None,
+                        show_progress,
+                        draw_figures: true,
+                        interrupt: interrupt.clone(),
+                        label: format!("{:<26}", job.label()),
+                        bar: Some(bar.clone()),
+                    };
+                    run_case(&case, &opts).map_err(|e| e.to_string())
+                })();
+                bar.finish_and_clear();
+                overall.inc(1);
+                let r = r.map(|outcome| Done { job: job.clone(), case, outcome, dir });
+                results.lock().expect("results lock")[k] = Some(r);
+            });
+        }
+    });
+    overall.finish_and_clear();
+    let mut done = Vec::new();
+    for r in results.into_inner().expect("results") {
+        match r {
+            Some(Ok(d)) => done.push(d),
+            Some(Err(e)) => {
+                eprintln!("error: {e}");
+                return crate::cli::EXIT_ERROR;
+            }
+            None => {
+                eprintln!("error: a run did not finish");
+                return crate::cli::EXIT_ERROR;
+            }
+        }
+    }
+    let interrupted = done.iter().find(|d| matches!(d.outcome.status, RunStatus::Interrupted(_)));
+    if let Some(d) = interrupted {
+        eprintln!("undex: reproduce interrupted; {} can be continued with: undex resume {}", d.job.label(), d.dir.display());
+        if let RunStatus::Interrupted(sig) = d.outcome.status {
+            return 128 + sig as i32;
+        }
+    }
+    let failed: Vec<&Done> = done.iter().filter(|d| matches!(d.outcome.status, RunStatus::Failed(_))).collect();
+    let run_time = start.elapsed().as_secs_f64();
+    match report::write(out, &done, quick, run_time, workers) {
+        Ok(summary) => {
+            print_screen_summary(&summary, out);
+            if !failed.is_empty() {
+                for d in failed {
+                    eprintln!("undex: {} failed: see {}", d.job.label(), d.dir.join("summary.json").display());
+                }
+                return crate::cli::EXIT_FAILED;
+            }
+            crate::cli::EXIT_OK
+        }
+        Err(e) => {
+            eprintln!("error: writing the report: {e}");
+            crate::cli::EXIT_ERROR
+        }
+    }
+}
+
+fn print_screen_summary(summary: &Value, out: &Path) {
+    println!("undex reproduce: Liu, Liu, Lam & Zong (2003), {} runs in {:.1} s", summary["runs"].as_array().map(|a| a.len()).unwrap_or(0), summary["run_time_s"].as_f64().unwrap_or(0.0));
+    if let Some(claims) = summary["claims"].as_array() {
+        println!("  the paper's claims:");
+        for c in claims {
+            println!("  [{}] {} — {}", c["verdict"].as_str().unwrap_or("?"), c["claim"].as_str().unwrap_or(""), c["measured"].as_str().unwrap_or(""));
+        }
+    }
+    println!("  report: {}", out.join("report.md").display());
+}
+
+pub(crate) fn find<'a>(done: &'a [Done], study: &str, model: &str) -> Option<&'a Done> {
+    done.iter().find(|d| d.job.study == study && d.job.model == model)
+}
+
+pub(crate) fn key<'a>(d: &'a Done) -> &'a Value {
+    &d.outcome.summary["key_numbers"]
+}
