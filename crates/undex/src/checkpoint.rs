@@ -32,6 +32,8 @@ pub struct RunRecord {
     pub initial_totals: Vec<f64>,
     /// Wall time of earlier segments of this run [s] (before a resume).
     pub wall_time_before: f64,
+    /// Smallest and largest time step taken so far [s].
+    pub dt_range: (f64, f64),
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

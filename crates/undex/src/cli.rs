@@ -12,6 +12,8 @@ pub const EXIT_OK: i32 = 0;
 pub const EXIT_ERROR: i32 = 1;
 pub const EXIT_BAD_INPUT: i32 = 2;
 pub const EXIT_FAILED: i32 = 3;
+/// Stopped at --stop-after (a checkpoint was written; `undex resume` continues).
+pub const EXIT_STOPPED: i32 = 4;
 
 #[derive(Parser)]
 #[command(name = "undex", version, about = "SPH simulation of high-explosive detonation and underwater explosion (SI units throughout)")]
@@ -47,6 +49,9 @@ enum Command {
         /// Do not draw the case's figures.
         #[arg(long)]
         no_figures: bool,
+        /// Stop after N steps as if interrupted (checkpoint written; exit status 4).
+        #[arg(long, value_name = "N")]
+        stop_after: Option<u64>,
     },
     /// Check a case file without running it.
     Check {
@@ -64,6 +69,9 @@ enum Command {
         checkpoint_every: Option<CheckpointEvery>,
         #[arg(long, short)]
         quiet: bool,
+        /// Stop after N steps (counted from t = 0) as if interrupted.
+        #[arg(long, value_name = "N")]
+        stop_after: Option<u64>,
     },
     /// Measure throughput on fixed inputs (particle-steps/s, pair interactions/s).
     Bench {
@@ -143,6 +151,7 @@ fn outcome_code(status: &RunStatus) -> i32 {
     match status {
         RunStatus::Completed => EXIT_OK,
         RunStatus::Failed(_) => EXIT_FAILED,
+        RunStatus::Interrupted(0) => EXIT_STOPPED,
         RunStatus::Interrupted(sig) => 128 + *sig as i32,
     }
 }
@@ -160,7 +169,7 @@ fn report(case: &Case, outcome: &crate::run::RunOutcome) {
             outcome.out_dir.display()
         ),
         RunStatus::Interrupted(_) => eprintln!(
-            "undex: {} interrupted at t = {:e} s (step {}); checkpoint written; continue with: undex resume {}",
+            "undex: {} stopped at t = {:e} s (step {}); checkpoint written; continue with: undex resume {}",
             case.name(),
             s["final_time_s"].as_f64().unwrap_or(f64::NAN),
             s["steps"],
@@ -185,7 +194,7 @@ pub fn main() -> i32 {
         }
     };
     match cli.command {
-        Command::Run { case, out, set, force, threads, checkpoint_every, quiet, no_figures } => {
+        Command::Run { case, out, set, force, threads, checkpoint_every, quiet, no_figures, stop_after } => {
             let case = match load_case(&case, &set) {
                 Ok(c) => c,
                 Err(e) => {
@@ -207,6 +216,7 @@ pub fn main() -> i32 {
                 interrupt: Some(install_signal_handlers()),
                 label: case.name().to_string(),
                 bar: None,
+                stop_after,
             };
             match run_case(&case, &opts) {
                 Ok(outcome) => {
@@ -235,7 +245,7 @@ pub fn main() -> i32 {
                 EXIT_BAD_INPUT
             }
         },
-        Command::Resume { dir, threads, checkpoint_every, quiet } => {
+        Command::Resume { dir, threads, checkpoint_every, quiet, stop_after } => {
             let path = dir.join("checkpoint/checkpoint.bin");
             let bytes = match std::fs::read(&path) {
                 Ok(b) => b,
@@ -279,6 +289,7 @@ pub fn main() -> i32 {
                 interrupt: Some(install_signal_handlers()),
                 label: case.name().to_string(),
                 bar: None,
+                stop_after,
             };
             eprintln!("undex: resuming {} from t = {:e} s (step {})", case.name(), ck.time(), ck.step());
             match resume_case(&case, &opts, ck) {

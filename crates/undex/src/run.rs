@@ -72,13 +72,16 @@ pub struct RunOptions {
     pub label: String,
     /// A bar to draw the progress on (one line of a multi-run display); `None` makes one.
     pub bar: Option<indicatif::ProgressBar>,
+    /// Stop after this many steps (counted from t = 0) as if interrupted: checkpoint,
+    /// partial summary, `undex resume` continues.
+    pub stop_after: Option<u64>,
 }
 
 /// How a run ended.
 #[derive(Clone, Debug, PartialEq)]
 pub enum RunStatus {
     Completed,
-    /// Stopped by a signal (its number).
+    /// Stopped by a signal (its number), or by --stop-after (0).
     Interrupted(usize),
     Failed(Failure),
 }
@@ -259,7 +262,7 @@ fn run_with<G: Geometry<1>>(case: &Case, opts: &RunOptions, geometry: G, checkpo
         }
         None => (
             ParticleState::new(&case.particles),
-            RunRecord { gauge_pressure: vec![Vec::new(); case.gauges.len()], ..Default::default() },
+            RunRecord { gauge_pressure: vec![Vec::new(); case.gauges.len()], dt_range: (f64::INFINITY, 0.0), ..Default::default() },
             true,
         ),
     };
@@ -281,8 +284,6 @@ fn run_with<G: Geometry<1>>(case: &Case, opts: &RunOptions, geometry: G, checkpo
     let mut progress = Progress::new(&opts.label, sim.time(), end, opts.show_progress, opts.bar.clone());
     let mut last_checkpoint = (sim.step(), sim.time());
     let mut checkpoint_path = None;
-    let mut dt_min = f64::INFINITY;
-    let mut dt_max: f64 = 0.0;
 
     let status = loop {
         let dt_stable = match sim.evaluate() {
@@ -336,8 +337,7 @@ fn run_with<G: Geometry<1>>(case: &Case, opts: &RunOptions, geometry: G, checkpo
         } else {
             (dt_stable, None)
         };
-        dt_min = dt_min.min(dt);
-        dt_max = dt_max.max(dt);
+        record.dt_range = (record.dt_range.0.min(dt), record.dt_range.1.max(dt));
         sim.advance(dt, land);
         progress.update(sim.time(), sim.step(), dt);
 
@@ -346,6 +346,9 @@ fn run_with<G: Geometry<1>>(case: &Case, opts: &RunOptions, geometry: G, checkpo
             if sig != 0 {
                 break RunStatus::Interrupted(sig);
             }
+        }
+        if opts.stop_after.is_some_and(|n| sim.step() >= n) {
+            break RunStatus::Interrupted(0);
         }
         if let Some(every) = opts.checkpoint_every {
             let due = match every {
@@ -449,7 +452,7 @@ fn run_with<G: Geometry<1>>(case: &Case, opts: &RunOptions, geometry: G, checkpo
         "steps": steps,
         "end_time_s": end,
         "final_time_s": sim.time(),
-        "time_step_s": { "min": finite_or_null(dt_min), "max": finite_or_null(dt_max) },
+        "time_step_s": { "min": finite_or_null(record.dt_range.0), "max": finite_or_null(record.dt_range.1) },
         "conservation": conservation,
         "profiles": record.profiles.iter().map(|(t, p)| json!({"time_s": t, "path": p})).collect::<Vec<_>>(),
         "snapshots": {

@@ -58,6 +58,11 @@ pub enum SmoothingLengthLaw {
     Density,
     /// h fixed at its initial value.
     Constant,
+    /// h = η (coordinate volume)^(1/D), but never below its initial value: it follows
+    /// expansion (detonation products) and not compression. In spherical runs this keeps
+    /// water shells that thin as the bubble grows (Δr ∝ 1/r²) from shrinking the global
+    /// time step.
+    DensityNotBelowInitial,
 }
 
 /// How the density is obtained.
@@ -406,6 +411,9 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
                 let h = match law {
                     SmoothingLengthLaw::Constant => initial_h[i],
                     SmoothingLengthLaw::Density => smoothing_length(geometry, eta, &position[i], mass[i], density),
+                    SmoothingLengthLaw::DensityNotBelowInitial => {
+                        smoothing_length(geometry, eta, &position[i], mass[i], density).max(initial_h[i])
+                    }
                 };
                 *out = FullStep { density, velocity, specific_energy, smoothing_length: h, pressure: 0.0, sound_speed: 0.0 };
                 if with_eos {

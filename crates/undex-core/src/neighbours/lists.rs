@@ -63,7 +63,7 @@ impl NeighbourLists {
             }
             let max = self.counts.iter().copied().max().unwrap_or(0) as usize;
             // Headroom so that slowly growing neighbour counts do not re-allocate often.
-            self.stride = (max + max / 4 + 2).max(self.stride + 1);
+            self.stride = (max + max / 2 + 4).max(self.stride + 1);
         }
     }
 

@@ -24,6 +24,5 @@ pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Option<Val
         AnalysisKind::Noh => noh::analyse(case, dir, record).map(Some),
         AnalysisKind::Sedov => sedov::analyse(case, dir, record).map(Some),
         AnalysisKind::Underwater => underwater::analyse(case, dir, record).map(Some),
-        other => Err(format!("analysis {other:?} is not available yet")),
     }
 }

@@ -221,6 +221,7 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
         smoothing_length: match s.smoothing_length {
             SmoothingLengthKind::Variable => SmoothingLengthLaw::Density,
             SmoothingLengthKind::Constant => SmoothingLengthLaw::Constant,
+            SmoothingLengthKind::VariableNotBelowInitial => SmoothingLengthLaw::DensityNotBelowInitial,
         },
         initial_smoothing_length: match s.initial_smoothing_length_m {
             Some(h) => Some(ck.positive("scheme.initial_smoothing_length_m", h)?),

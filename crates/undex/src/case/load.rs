@@ -139,7 +139,7 @@ const ENUMS: &[(&str, &str)] = &[
     ("side", "\"min\", \"max\""),
     ("from", "\"min\", \"max\""),
     ("density", "\"continuity\", \"summation\""),
-    ("smoothing_length", "\"variable\", \"constant\""),
+    ("smoothing_length", "\"variable\", \"constant\", \"variable_not_below_initial\""),
     ("eos", "\"ideal_gas\", \"jwl\", \"water_polynomial\""),
 ];
 

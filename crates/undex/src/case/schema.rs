@@ -92,8 +92,9 @@ pub struct SchemeSection {
     /// "continuity" (the seed's) or "summation".
     #[serde(default = "default_density")]
     pub density: DensityKind,
-    /// "variable" (h = h_factor · (m/ρ)^(1/D), the default) or "constant" (h fixed at
-    /// its initial value).
+    /// "variable" (h = h_factor · (m/ρ)^(1/D), the default), "constant" (h fixed at
+    /// its initial value) or "variable_not_below_initial" (variable, but never smaller
+    /// than at t = 0).
     #[serde(default = "default_h_law")]
     pub smoothing_length: SmoothingLengthKind,
     /// Initial smoothing length of every particle [m] (default: h_factor × spacing).
@@ -148,6 +149,7 @@ fn default_h_law() -> SmoothingLengthKind {
 pub enum SmoothingLengthKind {
     Variable,
     Constant,
+    VariableNotBelowInitial,
 }
 
 #[derive(Debug, Clone, Deserialize)]

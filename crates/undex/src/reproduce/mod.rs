@@ -138,6 +138,7 @@ pub fn command(out: &Path, quick: bool, jobs_wanted: Option<usize>, show_progres
                         interrupt: interrupt.clone(),
                         label: format!("{:<26}", job.label()),
                         bar: Some(bar.clone()),
+                        stop_after: None,
                     };
                     run_case(&case, &opts).map_err(|e| e.to_string())
                 })();

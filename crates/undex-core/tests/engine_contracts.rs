@@ -1,0 +1,242 @@
+//! Contracts of the engine, each tested against its definition:
+//! * no heap allocation inside a time step once buffers are sized (counting allocator);
+//! * bitwise-identical results for 1 and 2 threads (determinism);
+//! * mass exact, momentum conserved to round-off without boundaries, total energy
+//!   conserved to the leapfrog's accuracy.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use undex_core::boundary::{Boundary, SymmetryPlane};
+use undex_core::conduction::PriceConductivity;
+use undex_core::detonation::{BurnRule, Detonation, Initiation};
+use undex_core::eos::{Eos, IdealGas, Jwl, WaterPolynomial};
+use undex_core::geometry::{Geometry, Planar, Spherical};
+use undex_core::kernel::CubicSpline;
+use undex_core::material::{Explosive, Material};
+use undex_core::neighbours::{NeighbourSearch, SortedSweep};
+use undex_core::particles::{InitialParticle, ParticleState};
+use undex_core::{DensityMethod, SchemeConfig, Simulation};
+
+/// Counts allocations while `COUNTING` is set, made by the threads that run the
+/// simulation (the test thread and the rayon pool's workers), not by the test harness.
+struct Counting;
+static COUNTING: AtomicBool = AtomicBool::new(false);
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+thread_local! {
+    static ENROLLED: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+fn counted() -> bool {
+    COUNTING.load(Ordering::Relaxed) && ENROLLED.with(|e| e.get())
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        if counted() {
+            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        }
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        if counted() {
+            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        }
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Only one test may count at a time.
+static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn gas() -> Material {
+    Material { name: "gas".into(), eos: Eos::IdealGas(IdealGas::new(1.4).unwrap()), explosive: None }
+}
+
+fn tnt() -> Material {
+    let jwl = Jwl::new(3.712e11, 0.0321e11, 4.15, 0.95, 0.30, 1630.0).unwrap();
+    let cj = undex_core::detonation::chapman_jouguet(&jwl, 4.29e6);
+    Material {
+        name: "tnt".into(),
+        eos: Eos::Jwl(jwl),
+        explosive: Some(Explosive { detonation_velocity: 6930.0, specific_energy: 4.29e6, density: 1630.0, cj_relative_volume: cj.relative_volume }),
+    }
+}
+
+fn water() -> Material {
+    Material {
+        name: "water".into(),
+        eos: Eos::WaterPolynomial(WaterPolynomial { a1: 2.2e9, a2: 9.54e9, a3: 1.457e10, b0: 0.28, b1: 0.28, rho0: 1000.0, pressure_floor: None }),
+        explosive: None,
+    }
+}
+
+/// Sod-like 1D tube: n left particles, n/8 right, equal masses.
+fn sod(n: usize) -> Vec<InitialParticle<1>> {
+    let mut p = Vec::new();
+    for i in 0..n {
+        let w = 0.5 / n as f64;
+        p.push(InitialParticle { position: [-0.5 + (i as f64 + 0.5) * w], velocity: [0.0], density: 1.0, specific_energy: 2.5, mass: w, material: 0 });
+    }
+    for i in 0..n / 8 {
+        let w = 4.0 / n as f64;
+        p.push(InitialParticle { position: [(i as f64 + 0.5) * w], velocity: [0.0], density: 0.125, specific_energy: 2.0, mass: 0.125 * w, material: 0 });
+    }
+    p
+}
+
+/// Equal-density pressure jump (1 | 0.1) on [−0.5, 0.5].
+fn pressure_jump(n: usize) -> Vec<InitialParticle<1>> {
+    let w = 1.0 / n as f64;
+    (0..n)
+        .map(|i| {
+            let x = -0.5 + (i as f64 + 0.5) * w;
+            let p = if x < 0.0 { 1.0 } else { 0.1 };
+            InitialParticle { position: [x], velocity: [0.0], density: 1.0, specific_energy: p / 0.4, mass: w, material: 0 }
+        })
+        .collect()
+}
+
+/// A 1D TNT slab (symmetry plane at 0) followed by water.
+fn slab_in_water(n_he: usize) -> Vec<InitialParticle<1>> {
+    let dx = 0.01 / n_he as f64;
+    let mut p = Vec::new();
+    for i in 0..n_he {
+        p.push(InitialParticle { position: [(i as f64 + 0.5) * dx], velocity: [0.0], density: 1630.0, specific_energy: 4.29e6, mass: 1630.0 * dx, material: 0 });
+    }
+    for i in 0..2 * n_he {
+        p.push(InitialParticle { position: [0.01 + (i as f64 + 0.5) * dx], velocity: [0.0], density: 1000.0, specific_energy: 0.0, mass: 1000.0 * dx, material: 1 });
+    }
+    p
+}
+
+fn run<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>>(sim: &mut Simulation<D, G, S>, steps: usize) {
+    for _ in 0..steps {
+        let dt = sim.evaluate().expect("healthy run");
+        sim.advance(dt, None);
+    }
+    sim.evaluate().expect("healthy run");
+}
+
+fn walls() -> Vec<Boundary<1>> {
+    vec![Boundary::Symmetry(SymmetryPlane::new([-0.5], [1.0])), Boundary::Symmetry(SymmetryPlane::new([0.5], [-1.0]))]
+}
+
+/// Contract: after a few warm-up steps, a time step allocates nothing — a pressure jump
+/// with continuity density, Sod with summation density and conduction, a detonating
+/// slab in water, and a spherical charge. Measure: the counting global allocator, on a
+/// one-thread pool (with more threads, rayon's work-stealing machinery — crossbeam's
+/// epoch garbage bags, 2304 bytes — allocates now and then on its own; that is not the
+/// time step's code). Tolerance: zero.
+#[test]
+fn a_time_step_allocates_nothing() {
+    let _guard = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).start_handler(|_| ENROLLED.with(|e| e.set(true))).build().unwrap();
+    pool.install(|| {
+        ENROLLED.with(|e| e.set(true));
+        let mut cases: Vec<Box<dyn FnMut() -> usize>> = Vec::new();
+        let mut s1 = Simulation::new(Planar::new(CubicSpline), SortedSweep::default(), SchemeConfig::default(), vec![gas()], None, walls(), None, ParticleState::new(&pressure_jump(800)), true);
+        cases.push(Box::new(move || count(&mut s1)));
+        let scheme = SchemeConfig { density: DensityMethod::Summation, conduction: Some(PriceConductivity { alpha_u: 1.0 }), h_factor: 2.0, ..Default::default() };
+        let mut s2 = Simulation::new(Planar::new(CubicSpline), SortedSweep::default(), scheme, vec![gas()], None, walls(), None, ParticleState::new(&sod(512)), true);
+        cases.push(Box::new(move || count(&mut s2)));
+        let det = Detonation::Real { initiation: vec![Initiation::Plane { point: [0.0], normal: [1.0] }], rule: BurnRule::Ramp { width: 1.5 } };
+        let mut s3 = Simulation::new(
+            Planar::new(CubicSpline),
+            SortedSweep::default(),
+            SchemeConfig::default(),
+            vec![tnt(), water()],
+            Some(det.clone()),
+            vec![Boundary::Symmetry(SymmetryPlane::new([0.0], [1.0]))],
+            None,
+            ParticleState::new(&slab_in_water(200)),
+            true,
+        );
+        cases.push(Box::new(move || count(&mut s3)));
+        let mut sphere = slab_in_water(100);
+        for p in &mut sphere {
+            p.mass *= 4.0 * std::f64::consts::PI * p.position[0] * p.position[0];
+        }
+        let mut s4 = Simulation::new(
+            Spherical,
+            SortedSweep::default(),
+            SchemeConfig::default(),
+            vec![tnt(), water()],
+            Some(Detonation::Real { initiation: vec![Initiation::Point { position: [0.0] }], rule: BurnRule::Ramp { width: 1.5 } }),
+            vec![Boundary::Symmetry(SymmetryPlane::new([0.0], [1.0]))],
+            None,
+            ParticleState::new(&sphere),
+            true,
+        );
+        cases.push(Box::new(move || count(&mut s4)));
+        for (k, c) in cases.iter_mut().enumerate() {
+            assert_eq!(c(), 0, "case {k}: allocations during 50 steps");
+        }
+    });
+}
+
+fn count<G: Geometry<1>>(sim: &mut Simulation<1, G, SortedSweep>) -> usize {
+    run(sim, 20);
+    let dt = sim.stable_time_step();
+    sim.advance(dt, None);
+    ALLOCATIONS.store(0, Ordering::SeqCst);
+    COUNTING.store(true, Ordering::SeqCst);
+    for _ in 0..50 {
+        let dt = sim.evaluate().unwrap();
+        let _ = sim.interpolate(&[0.1], undex_core::Field::Pressure);
+        sim.advance(dt, None);
+    }
+    COUNTING.store(false, Ordering::SeqCst);
+    ALLOCATIONS.load(Ordering::SeqCst)
+}
+
+/// Contract: the same input gives bitwise-identical states on 1 and 2 threads, for a
+/// run large enough that the loops really split (40 500 particles, above
+/// `PARALLEL_THRESHOLD`). Tolerance: none (bits).
+#[test]
+fn one_and_two_threads_give_identical_bits() {
+    let _guard = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    let one_d = |threads: usize| {
+        rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(|| {
+            let mut s = Simulation::new(Planar::new(CubicSpline), SortedSweep::default(), SchemeConfig::default(), vec![gas()], None, walls(), None, ParticleState::new(&sod(36_000)), true);
+            run(&mut s, 30);
+            (s.state.position.clone(), s.state.half.clone(), s.current().to_vec())
+        })
+    };
+    assert_eq!(one_d(1), one_d(2), "1D Sod, 40 500 particles");
+}
+
+/// Reference: exact conservation laws of the pair-symmetric SPH equations (seed).
+/// A free 1D gas blob (no boundary) with a pressure bump: total mass exact, total
+/// momentum zero to round-off (1e-12 of Σ m|v|), total energy within 1e-5 after 400
+/// steps (the leapfrog's truncation; it shrinks with the time step).
+#[test]
+fn free_gas_conserves_mass_momentum_and_energy() {
+    let _guard = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    let n = 800;
+    let dx = 1.0 / n as f64;
+    let p: Vec<_> = (0..n)
+        .map(|i| {
+            let x = (i as f64 + 0.5) * dx;
+            let pr = 1.0 + 2.0 * (-(x - 0.4f64).powi(2) / 0.005).exp();
+            InitialParticle { position: [x], velocity: [0.0], density: 1.0, specific_energy: pr / 0.4, mass: dx, material: 0 }
+        })
+        .collect();
+    let mut s = Simulation::new(Planar::new(CubicSpline), SortedSweep::default(), SchemeConfig::default(), vec![gas()], None, Vec::new(), None, ParticleState::new(&p), true);
+    s.evaluate().unwrap();
+    let t0 = s.totals();
+    run(&mut s, 400);
+    let t1 = s.totals();
+    assert_eq!(t0.mass, t1.mass);
+    let scale: f64 = s.current().iter().zip(&s.state.mass).map(|(f, m)| m * f.velocity[0].abs()).sum();
+    assert!(scale > 1e-3, "the blob must be moving: Σ m|v| = {scale}");
+    assert!(t1.momentum[0].abs() < 1e-12 * scale, "momentum {} vs scale {scale}", t1.momentum[0]);
+    let de = (t1.total_energy() - t0.total_energy()) / t0.total_energy();
+    assert!(de.abs() < 1e-5, "relative energy change {de}");
+}
