@@ -23,4 +23,4 @@ pub mod reference;
 pub mod vector;
 pub mod viscosity;
 
-pub use engine::{Bounds, DensityMethod, Field, SchemeConfig, Simulation, SmoothingLengthLaw};
+pub use engine::{Bounds, DensityMethod, Field, Formulation, SchemeConfig, Simulation, SmoothingLengthLaw};

@@ -75,6 +75,23 @@ pub enum DensityMethod {
     Summation,
 }
 
+/// The form of the continuity, momentum and energy equations.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Formulation {
+    /// The seed's (Liu et al. 2003): Dρ_i/Dt = Σ m_j v_ij·∇W,
+    /// Dv_i/Dt = −Σ m_j (p_i/ρ_i² + p_j/ρ_j² + Π_ij) ∇W,
+    /// Du_i/Dt = ½ Σ m_j (p_i/ρ_i² + p_j/ρ_j² + Π_ij) v_ij·∇W.
+    Seed,
+    /// Density-weighted (Colagrossi & Landrini 2003, J. Comput. Phys. 191, 448, for
+    /// interfaces with large density ratios): Dρ_i/Dt = ρ_i Σ (m_j/ρ_j) v_ij·∇W,
+    /// Dv_i/Dt = −Σ m_j ((p_i + p_j)/(ρ_i ρ_j) + Π_ij) ∇W,
+    /// Du_i/Dt = (p_i/ρ_i) Σ (m_j/ρ_j) v_ij·∇W + ½ Σ m_j Π_ij v_ij·∇W.
+    /// Momentum and energy are conserved exactly as in the seed's form, and the density
+    /// rate of a particle scales with its own density, so a light particle next to a
+    /// heavy material cannot be emptied by its neighbours.
+    DensityWeighted,
+}
+
 /// Numerical parameters of a run (defaults: the seed's values).
 #[derive(Clone, Debug, PartialEq)]
 pub struct SchemeConfig {
@@ -86,6 +103,8 @@ pub struct SchemeConfig {
     pub initial_smoothing_length: Option<f64>,
     /// Continuity (the seed's) or summation density.
     pub density: DensityMethod,
+    /// The seed's equations or the density-weighted form.
+    pub formulation: Formulation,
     /// Courant number ξ of the time-step rule; seed: 0.3.
     pub cfl: f64,
     /// Artificial viscosity; seed: α = 1, β = 10, η = 0.1 h.
@@ -103,6 +122,7 @@ impl Default for SchemeConfig {
             smoothing_length: SmoothingLengthLaw::Density,
             initial_smoothing_length: None,
             density: DensityMethod::Continuity,
+            formulation: Formulation::Seed,
             cfl: 0.3,
             viscosity: MonaghanViscosity::default(),
             conduction: None,

@@ -19,7 +19,7 @@
 //! the step, and the maximum over approaching neighbours (for which Π_ij ≠ 0).
 
 use super::InteractionSet;
-use crate::engine::{chunk, SchemeConfig};
+use crate::engine::{chunk, Formulation, SchemeConfig};
 use crate::geometry::Geometry;
 use crate::neighbours::NeighbourLists;
 use crate::particles::Rates;
@@ -79,13 +79,26 @@ fn pair<const D: usize, G: Geometry<D>>(
     let rho_mean = 0.5 * (da.rho + db.rho);
     let v = scheme.viscosity.term(dot(&vab, &g.x_ij), g.r2, h_ab, 0.5 * (da.c + db.c), rho_mean);
     acc.mu_max = acc.mu_max.max(v.mu_abs);
-    let f = db.m * (da.p_over_rho2 + db.p_over_rho2 + v.pi);
     let vg = dot(&da.v, &g.grad_i) + dot(&db.v, &g.grad_j);
-    acc.drho += db.m * vg;
-    for k in 0..D {
-        acc.dv[k] -= f * g.grad_i[k];
+    match scheme.formulation {
+        Formulation::Seed => {
+            let f = db.m * (da.p_over_rho2 + db.p_over_rho2 + v.pi);
+            acc.drho += db.m * vg;
+            for k in 0..D {
+                acc.dv[k] -= f * g.grad_i[k];
+            }
+            acc.du += 0.5 * f * vg;
+        }
+        Formulation::DensityWeighted => {
+            let volume_b = db.m / db.rho;
+            let f = db.m * ((da.p + db.p) / (da.rho * db.rho) + v.pi);
+            acc.drho += da.rho * volume_b * vg;
+            for k in 0..D {
+                acc.dv[k] -= f * g.grad_i[k];
+            }
+            acc.du += (da.p / da.rho * volume_b + 0.5 * db.m * v.pi) * vg;
+        }
     }
-    acc.du += 0.5 * f * vg;
     if let Some(cond) = &scheme.conduction {
         acc.du += db.m * cond.coefficient(da.u, db.u, da.p, db.p, rho_mean) * g.dw_dr;
     }

@@ -61,9 +61,14 @@ pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, Str
     let (a, w) = charge(case)?;
     let model = case.spec.detonation.as_ref().map(|d| d.model).ok_or("no detonation")?;
     let mut gauges = Vec::new();
+    let t_end = record.gauge_time.last().copied().unwrap_or(0.0);
     for (k, g) in case.gauges.iter().enumerate() {
-        let r_over_a = g.position / a;
-        let pulse = analyse_pulse(&record.gauge_time, &record.gauge_pressure[k], rho_w, c_w);
+        // R/a to 4 significant digits (as the gauges are named).
+        let r_over_a = format!("{:.3e}", g.position / a).parse::<f64>().unwrap_or(g.position / a);
+        // A gauge counts as reached when its pulse has peaked before the record ends
+        // (the last 2 % of the record excluded); otherwise its numbers are null.
+        let pulse = analyse_pulse(&record.gauge_time, &record.gauge_pressure[k], rho_w, c_w)
+            .filter(|p| p.peak_pressure > 0.0 && p.peak_time < 0.98 * t_end);
         let mut entry = json!({
             "name": g.name,
             "position_m": g.position,
@@ -76,6 +81,7 @@ pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, Str
             "energy_flux_j_m2": opt(pulse.map(|p| p.energy_flux)),
             "window_end_s": opt(pulse.map(|p| p.window_end)),
             "window_truncated": pulse.map(|p| p.window_truncated),
+            "reached": pulse.is_some(),
         });
         if let Some(w) = w {
             let c = cole(w, g.position);

@@ -14,7 +14,7 @@ use undex_core::eos::EquationOfState;
 use undex_core::material::Material;
 use undex_core::particles::InitialParticle;
 use undex_core::viscosity::MonaghanViscosity;
-use undex_core::{Bounds, DensityMethod, SchemeConfig, SmoothingLengthLaw};
+use undex_core::{Bounds, DensityMethod, Formulation, SchemeConfig, SmoothingLengthLaw};
 
 /// Bytes of memory one particle needs during a run (state, work arrays, neighbour
 /// search, output buffers), rounded up; used to refuse runs that cannot fit.
@@ -226,6 +226,10 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
         initial_smoothing_length: match s.initial_smoothing_length_m {
             Some(h) => Some(ck.positive("scheme.initial_smoothing_length_m", h)?),
             None => None,
+        },
+        formulation: match s.formulation {
+            FormulationKind::Seed => Formulation::Seed,
+            FormulationKind::DensityWeighted => Formulation::DensityWeighted,
         },
         density: match s.density {
             DensityKind::Continuity => DensityMethod::Continuity,

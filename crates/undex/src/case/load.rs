@@ -140,6 +140,7 @@ const ENUMS: &[(&str, &str)] = &[
     ("from", "\"min\", \"max\""),
     ("density", "\"continuity\", \"summation\""),
     ("smoothing_length", "\"variable\", \"constant\", \"variable_not_below_initial\""),
+    ("formulation", "\"seed\", \"density_weighted\""),
     ("eos", "\"ideal_gas\", \"jwl\", \"water_polynomial\""),
 ];
 

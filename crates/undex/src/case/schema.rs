@@ -92,6 +92,10 @@ pub struct SchemeSection {
     /// "continuity" (the seed's) or "summation".
     #[serde(default = "default_density")]
     pub density: DensityKind,
+    /// "seed" (the paper's equations) or "density_weighted" (Colagrossi & Landrini
+    /// 2003, for large density ratios at material interfaces).
+    #[serde(default = "default_formulation")]
+    pub formulation: FormulationKind,
     /// "variable" (h = h_factor · (m/ρ)^(1/D), the default), "constant" (h fixed at
     /// its initial value) or "variable_not_below_initial" (variable, but never smaller
     /// than at t = 0).
@@ -112,6 +116,7 @@ impl Default for SchemeSection {
             cfl: default_cfl(),
             min_time_step_s: default_min_dt(),
             density: default_density(),
+            formulation: default_formulation(),
             smoothing_length: default_h_law(),
             initial_smoothing_length_m: None,
             viscosity: ViscositySpec::default(),
@@ -138,6 +143,17 @@ fn default_density() -> DensityKind {
 pub enum DensityKind {
     Continuity,
     Summation,
+}
+
+fn default_formulation() -> FormulationKind {
+    FormulationKind::Seed
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FormulationKind {
+    Seed,
+    DensityWeighted,
 }
 
 fn default_h_law() -> SmoothingLengthKind {

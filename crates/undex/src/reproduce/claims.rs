@@ -5,8 +5,8 @@
 use super::{find, key, Done};
 use serde_json::{json, Value};
 
+/// (R/a, peak pressure, arrival time) of the gauges the shock reached in the run.
 fn gauges(d: &Done) -> Vec<(f64, f64, f64)> {
-    // (R/a, peak pressure, arrival time)
     key(d)["gauges"]
         .as_array()
         .map(|a| {
@@ -17,10 +17,11 @@ fn gauges(d: &Done) -> Vec<(f64, f64, f64)> {
         .unwrap_or_default()
 }
 
-/// Ratios p_m(real)/p_m(artificial) per gauge: (R/a, ratio).
+/// Ratios p_m(real)/p_m(artificial) at the gauges both runs measured: (R/a, ratio).
 pub fn ratios(done: &[Done], study: &str) -> Vec<(f64, f64)> {
     let (Some(r), Some(a)) = (find(done, study, "real"), find(done, study, "artificial")) else { return Vec::new() };
-    gauges(r).iter().zip(gauges(a).iter()).map(|(x, y)| (x.0, x.1 / y.1)).collect()
+    let ga = gauges(a);
+    gauges(r).iter().filter_map(|x| ga.iter().find(|y| (y.0 - x.0).abs() < 1e-9).map(|y| (x.0, x.1 / y.1))).collect()
 }
 
 /// Smallest R/a beyond which every gauge has |ratio − 1| < tol.

@@ -53,13 +53,16 @@ fn quick_overrides(study: &str) -> Vec<String> {
             "region[1].grading.growth=1.04".into(),
             "region[1].grading.max_spacing_m=1e-2".into(),
             "time.end_s=4e-4".into(),
+            "time.output_times_s=[2e-5, 1e-4]".into(),
         ],
         "sphere" => vec![
             "region[0].particles=50".into(),
             "region[1].grading.first_spacing_m=5.4347e-3".into(),
             "region[1].grading.growth=1.04".into(),
-            "region[1].grading.max_spacing_m=0.2".into(),
+            "region[1].grading.max_spacing_m=0.05".into(),
+            "region[2].grading.first_spacing_m=0.05".into(),
             "time.end_s=4e-3".into(),
+            "time.output_times_s=[1e-4, 1e-3]".into(),
         ],
         _ => Vec::new(),
     }
