@@ -100,6 +100,25 @@ fn exact_figure(case: &Case, title: &str, last: Option<&Profile>) -> Result<Opti
                 })
                 .collect()
         }
+        AnalysisKind::Noh | AnalysisKind::Sedov => {
+            let g = crate::analysis::noh::ideal_gas_gamma(case)?;
+            let sample: Box<dyn Fn(f64) -> undex_core::reference::riemann_ideal_gas::GasState> = if kind == AnalysisKind::Noh {
+                let ex = crate::analysis::noh::exact_solution(case)?;
+                Box::new(move |r| ex.sample(r, p.time))
+            } else {
+                let ex = crate::analysis::sedov::exact_solution(case)?;
+                Box::new(move |r| ex.sample(r, p.time))
+            };
+            let rho_floor = 1e-2 * sample(x_hi).density;
+            xs.iter()
+                .map(|&r| {
+                    let s = sample(r);
+                    // e = p/((γ−1)ρ) is unbounded at the Sedov centre (ρ → 0, p finite).
+                    let e = if s.density > rho_floor { s.pressure / ((g - 1.0) * s.density) } else { f64::NAN };
+                    [s.pressure, s.density, s.velocity, e]
+                })
+                .collect()
+        }
         _ => return Ok(None),
     };
     let panel = |k: usize, y: &str, sph: &Vec<f64>| {

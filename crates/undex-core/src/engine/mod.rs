@@ -101,6 +101,9 @@ pub struct SchemeConfig {
     pub smoothing_length: SmoothingLengthLaw,
     /// Initial smoothing length [m] for all particles (`None`: η × initial spacing).
     pub initial_smoothing_length: Option<f64>,
+    /// Optional upper bound on h as a multiple of each particle's initial h (none in
+    /// the seed's scheme).
+    pub max_h_factor: Option<f64>,
     /// Continuity (the seed's) or summation density.
     pub density: DensityMethod,
     /// The seed's equations or the density-weighted form.
@@ -121,6 +124,7 @@ impl Default for SchemeConfig {
             h_factor: 1.5,
             smoothing_length: SmoothingLengthLaw::Density,
             initial_smoothing_length: None,
+            max_h_factor: None,
             density: DensityMethod::Continuity,
             formulation: Formulation::Seed,
             cfl: 0.3,
@@ -405,6 +409,7 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
         let half_dt = 0.5 * self.state.previous_dt;
         let eta = self.scheme.h_factor;
         let law = self.scheme.smoothing_length;
+        let max_h_factor = self.scheme.max_h_factor.unwrap_or(f64::INFINITY);
         let time = self.state.time;
         let ParticleState {
             half, previous_rates, position, mass, material, lighting_time, burn_fraction, initial_smoothing_length, ..
@@ -434,7 +439,8 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
                     SmoothingLengthLaw::DensityNotBelowInitial => {
                         smoothing_length(geometry, eta, &position[i], mass[i], density).max(initial_h[i])
                     }
-                };
+                }
+                .min(max_h_factor * initial_h[i]);
                 *out = FullStep { density, velocity, specific_energy, smoothing_length: h, pressure: 0.0, sound_speed: 0.0 };
                 if with_eos {
                     eos_one(out, burn, &materials[material[i] as usize], detonation.as_ref(), time, lighting_time[i]);

@@ -165,4 +165,29 @@ mod tests {
         s.update(&x, &h, 2.0);
         assert_eq!(collect(&s, &x, &h), collect(&oracle, &x, &h));
     }
+
+    /// A dense set with a few particles of huge reach at both ends (a free surface
+    /// expanding into vacuum): the sweep must find exactly the brute-force sets.
+    #[test]
+    fn sorted_sweep_handles_a_few_huge_reaches() {
+        let mut x = Vec::new();
+        let mut h = Vec::new();
+        for i in 0..5 {
+            x.push([-10.0 + i as f64 * 0.5]);
+            h.push(6.0 + i as f64);
+        }
+        for i in 0..500 {
+            x.push([i as f64 * 1e-3]);
+            h.push(1.5e-3 * (1.0 + 0.3 * ((i * 7 % 11) as f64 / 11.0)));
+        }
+        for i in 0..5 {
+            x.push([3.0 + i as f64 * 0.7]);
+            h.push(2.0 + 0.5 * i as f64);
+        }
+        let mut oracle = BruteForce::default();
+        oracle.update(&x, &h, 2.0);
+        let mut s = SortedSweep::default();
+        s.update(&x, &h, 2.0);
+        assert_eq!(collect(&s, &x, &h), collect(&oracle, &x, &h));
+    }
 }

@@ -223,6 +223,16 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
             SmoothingLengthKind::Constant => SmoothingLengthLaw::Constant,
             SmoothingLengthKind::VariableNotBelowInitial => SmoothingLengthLaw::DensityNotBelowInitial,
         },
+        max_h_factor: match s.max_h_factor {
+            None => None,
+            Some(f) => {
+                ck.positive("scheme.max_h_factor", f)?;
+                if f < 1.0 {
+                    return Err(ck.err("scheme.max_h_factor", format!("must be >= 1 (a multiple of the initial h), got {f}")));
+                }
+                Some(f)
+            }
+        },
         initial_smoothing_length: match s.initial_smoothing_length_m {
             Some(h) => Some(ck.positive("scheme.initial_smoothing_length_m", h)?),
             None => None,

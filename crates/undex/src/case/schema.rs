@@ -103,6 +103,9 @@ pub struct SchemeSection {
     pub smoothing_length: SmoothingLengthKind,
     /// Initial smoothing length of every particle [m] (default: h_factor × spacing).
     pub initial_smoothing_length_m: Option<f64>,
+    /// Largest h as a multiple of a particle's initial h (default: no bound, as in the
+    /// seed).
+    pub max_h_factor: Option<f64>,
     #[serde(default)]
     pub viscosity: ViscositySpec,
     #[serde(default)]
@@ -119,6 +122,7 @@ impl Default for SchemeSection {
             formulation: default_formulation(),
             smoothing_length: default_h_law(),
             initial_smoothing_length_m: None,
+            max_h_factor: None,
             viscosity: ViscositySpec::default(),
             conduction: ConductionSpec::default(),
         }

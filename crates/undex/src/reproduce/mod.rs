@@ -76,11 +76,18 @@ pub fn jobs(quick: bool) -> Vec<Job> {
         ("sphere", "cases/liu2003/tnt_sphere_137kg/case.toml", SPHERE),
     ];
     let mut out = Vec::new();
-    for (study, path, text) in cases {
+    // Longest runs first, so the workers finish together.
+    for (study, path, text) in cases.into_iter().rev() {
         for model in ["real", "artificial"] {
             let mut overrides = vec![format!("detonation.model={model}")];
             if quick {
                 overrides.extend(quick_overrides(study));
+            }
+            if study == "slab_detonation" && model == "artificial" {
+                // The paper shows the artificial slab only at t = 0 (its constant-volume
+                // state, the dotted lines of Figs. 1–2); later its free end expands into
+                // vacuum, where h grows without bound and the run gets slow.
+                overrides.push("time.end_s=2e-6".into());
             }
             out.push(Job { study, model, case_path: path, case_text: text, overrides });
         }

@@ -1,0 +1,33 @@
+//! `undex reproduce --quick`: the whole study at coarse resolution produces its report,
+//! figures and machine-readable summary, with every claim evaluated from measurements.
+
+mod common;
+use common::*;
+
+#[test]
+fn reproduce_quick_writes_the_report() {
+    let out = temp_dir("reproduce").join("out");
+    let o = run(&["reproduce", "--quick", "-q", "--out", out.to_str().unwrap()]);
+    assert_ok(&o, "reproduce --quick");
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    for fig in ["fig1_pressure", "fig2_density", "fig3_velocity", "fig4_slab_peak_pressure", "fig5_slab_history_2.5a", "fig6_sphere_peak_pressure", "fig_taylor_wave", "fig_ratio_real_artificial"] {
+        assert!(out.join(format!("figures/{fig}.png")).exists(), "{fig}.png");
+        assert!(report.contains(&format!("figures/{fig}.png")), "report shows {fig}");
+    }
+    assert!(report.contains("## The paper's claims"));
+    let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let claims = s["claims"].as_array().unwrap();
+    assert!(claims.len() >= 10, "{} claims", claims.len());
+    for c in claims {
+        let v = c["verdict"].as_str().unwrap();
+        assert!(["holds", "does not hold"].contains(&v), "every claim is decided from a measurement: {c}");
+        assert!(!c["measured"].as_str().unwrap().is_empty());
+    }
+    assert_eq!(s["runs"].as_array().unwrap().len(), 6);
+    for r in s["runs"].as_array().unwrap() {
+        assert_eq!(r["status"], "completed", "{}", r["run"]);
+    }
+    // Refuses to overwrite its own output without --force.
+    let o = run(&["reproduce", "--quick", "-q", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+}
