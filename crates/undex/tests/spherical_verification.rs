@@ -94,7 +94,9 @@ fn sedov(n: u64) -> Value {
     let s = run_case(
         &format!("sedov{n}"),
         "cases/verification/sedov_spherical/case.toml",
-        &[format!("region[0].particles={}", n / 50), format!("region[1].particles={}", n - n / 50)],
+        // A step limit (1000 steps per particle) so that a run that does not end stops:
+        // at b93c3ad the N = 200 continuity run takes millions of steps without failing.
+        &[format!("region[0].particles={}", n / 50), format!("region[1].particles={}", n - n / 50), format!("time.max_steps={}", 1000 * n)],
     );
     completed(&s, &format!("Sedov, N = {n}"));
     s

@@ -25,8 +25,13 @@ impl PriceConductivity {
     /// α_u v_sig^u (u_i − u_j)/ρ̄_ij.
     #[inline(always)]
     pub fn coefficient(&self, u_i: f64, u_j: f64, p_i: f64, p_j: f64, rho_mean: f64) -> f64 {
-        let inv_rho = 1.0 / rho_mean;
-        let v_sig = ((p_i - p_j).abs() * inv_rho).sqrt();
-        self.alpha_u * v_sig * (u_i - u_j) * inv_rho
+        self.coefficient_with_inverse_density(u_i, u_j, p_i, p_j, 1.0 / rho_mean)
+    }
+
+    /// The same with 1/ρ̄_ij given.
+    #[inline(always)]
+    pub fn coefficient_with_inverse_density(&self, u_i: f64, u_j: f64, p_i: f64, p_j: f64, inv_rho_mean: f64) -> f64 {
+        let v_sig = ((p_i - p_j).abs() * inv_rho_mean).sqrt();
+        self.alpha_u * v_sig * (u_i - u_j) * inv_rho_mean
     }
 }

@@ -76,8 +76,8 @@ fn pair<const D: usize, G: Geometry<D>>(
     };
     let db = &set.data[b];
     let vab = sub(&da.v, &db.v);
-    let rho_mean = 0.5 * (da.rho + db.rho);
-    let v = scheme.viscosity.term(dot(&vab, &g.x_ij), g.r2, h_ab, 0.5 * (da.c + db.c), rho_mean);
+    let inv_rho_mean = 2.0 / (da.rho + db.rho);
+    let v = scheme.viscosity.term_with_inverse_density(dot(&vab, &g.x_ij), g.r2, h_ab, 0.5 * (da.c + db.c), inv_rho_mean);
     acc.mu_max = acc.mu_max.max(v.mu_abs);
     let vg = dot(&da.v, &g.grad_i) + dot(&db.v, &g.grad_j);
     match scheme.formulation {
@@ -100,7 +100,7 @@ fn pair<const D: usize, G: Geometry<D>>(
         }
     }
     if let Some(cond) = &scheme.conduction {
-        acc.du += db.m * cond.coefficient(da.u, db.u, da.p, db.p, rho_mean) * g.dw_dr;
+        acc.du += db.m * cond.coefficient_with_inverse_density(da.u, db.u, da.p, db.p, inv_rho_mean) * g.dw_dr;
     }
     true
 }

@@ -35,8 +35,7 @@ impl<const D: usize, K: Kernel<D>> Geometry<D> for Planar<D, K> {
             return None;
         }
         let r = r2.sqrt();
-        let dw_dr = self.kernel.derivative(r, hij);
-        let f = dw_dr / r;
+        let (f, dw_dr) = self.kernel.derivative_over_r(r, hij);
         let mut grad_i = [0.0; D];
         let mut grad_j = [0.0; D];
         for k in 0..D {

@@ -86,6 +86,24 @@ impl<const D: usize> Kernel<D> for CubicSpline {
         let inv_h = 1.0 / h;
         Self::norm::<D>() * inv_h.powi(D as i32 + 1) * Self::shape_derivative(r * inv_h)
     }
+
+    /// Inside S < 1, w'(S)/S = −2 + 1.5 S needs no division.
+    #[inline(always)]
+    fn derivative_over_r(&self, r: f64, h: f64) -> (f64, f64) {
+        let inv_h = 1.0 / h;
+        let s = r * inv_h;
+        let c = Self::norm::<D>() * inv_h.powi(D as i32 + 1);
+        if s < 1.0 {
+            let over = c * inv_h * (-2.0 + 1.5 * s);
+            (over, over * r)
+        } else if s < 2.0 {
+            let t = 2.0 - s;
+            let d = -0.5 * c * t * t;
+            (d / r, d)
+        } else {
+            (0.0, 0.0)
+        }
+    }
 }
 
 #[cfg(test)]

@@ -17,4 +17,11 @@ pub trait Kernel<const D: usize>: Copy + Send + Sync + 'static {
     fn value(&self, r: f64, h: f64) -> f64;
     /// ∂W/∂r (r, h) [1/m^(D+1)]; ≤ 0 for the kernels used here.
     fn derivative(&self, r: f64, h: f64) -> f64;
+
+    /// (∂W/∂r)/r and ∂W/∂r together (the pair loops need both), for 0 < r [1/m^(D+2), 1/m^(D+1)].
+    #[inline(always)]
+    fn derivative_over_r(&self, r: f64, h: f64) -> (f64, f64) {
+        let d = self.derivative(r, h);
+        (d / r, d)
+    }
 }

@@ -117,6 +117,9 @@ pub struct SortedSweep {
     /// x_k − R_k (minimum) and x_k + R_k (maximum).
     low_tree: Tree,
     high_tree: Tree,
+    /// Whether the trees are built: only when some reach is far above the mean, the
+    /// case in which plain scans can run long (they stay exact either way).
+    trees: bool,
 }
 
 impl NeighbourSearch<1> for SortedSweep {
@@ -145,8 +148,13 @@ impl NeighbourSearch<1> for SortedSweep {
             self.suffix_min_pair[j] = m1;
             self.suffix_min_point[j] = m2;
         }
-        self.low_tree.build((0..n).map(|j| x[j][0] - hs * h[j]), n, f64::INFINITY, f64::min);
-        self.high_tree.build((0..n).map(|j| x[j][0] + hs * h[j]), n, f64::NEG_INFINITY, f64::max);
+        let mean = h.iter().sum::<f64>() / n.max(1) as f64;
+        let max = h.iter().cloned().fold(0.0, f64::max);
+        self.trees = max > 16.0 * mean;
+        if self.trees {
+            self.low_tree.build((0..n).map(|j| x[j][0] - hs * h[j]), n, f64::INFINITY, f64::min);
+            self.high_tree.build((0..n).map(|j| x[j][0] + hs * h[j]), n, f64::NEG_INFINITY, f64::max);
+        }
     }
 
     #[inline]
@@ -170,7 +178,7 @@ impl NeighbourSearch<1> for SortedSweep {
                 misses = 0;
             } else {
                 misses += 1;
-                if misses >= LINEAR_MISSES {
+                if self.trees && misses >= LINEAR_MISSES {
                     // Jump to the next particle to the left that reaches this far.
                     let mut k = j;
                     while k > 0 {
@@ -202,7 +210,7 @@ impl NeighbourSearch<1> for SortedSweep {
                 misses = 0;
             } else {
                 misses += 1;
-                if misses >= LINEAR_MISSES {
+                if self.trees && misses >= LINEAR_MISSES {
                     let mut k = j + 1;
                     while let Some(m) = self.low_tree.first_below(k, right_edge) {
                         if reach(m) {

@@ -38,12 +38,18 @@ impl MonaghanViscosity {
     /// `c_mean`, `rho_mean`. Zero for receding pairs.
     #[inline(always)]
     pub fn term(&self, v_dot_x: f64, r2: f64, h_ij: f64, c_mean: f64, rho_mean: f64) -> ViscousTerm {
+        self.term_with_inverse_density(v_dot_x, r2, h_ij, c_mean, 1.0 / rho_mean)
+    }
+
+    /// The same with 1/ρ̄_ij given (shared with other pair terms).
+    #[inline(always)]
+    pub fn term_with_inverse_density(&self, v_dot_x: f64, r2: f64, h_ij: f64, c_mean: f64, inv_rho_mean: f64) -> ViscousTerm {
         if v_dot_x >= 0.0 {
             return ViscousTerm { pi: 0.0, mu_abs: 0.0 };
         }
         let eta = self.eta_factor * h_ij;
         let mu = h_ij * v_dot_x / (r2 + eta * eta);
-        ViscousTerm { pi: (-self.alpha * c_mean * mu + self.beta * mu * mu) / rho_mean, mu_abs: -mu }
+        ViscousTerm { pi: (-self.alpha * c_mean * mu + self.beta * mu * mu) * inv_rho_mean, mu_abs: -mu }
     }
 }
 
