@@ -60,7 +60,11 @@ impl BenchResult {
     }
 }
 
-fn step_loop<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>>(name: &str, sim: &mut Simulation<D, G, S>, steps: u64) -> Result<BenchResult, String> {
+fn step_loop<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>>(
+    name: &str,
+    sim: &mut Simulation<D, G, S>,
+    steps: u64,
+) -> Result<BenchResult, String> {
     // One untimed step so buffers are allocated before timing.
     let dt = sim.evaluate().map_err(|e| e.to_string())?;
     sim.advance(dt, None);
@@ -110,7 +114,10 @@ pub fn bench_sod(scale: u64, steps: u64) -> Result<BenchResult, String> {
     let case = embedded_case(
         "cases/verification/sod_shock_tube/case.toml",
         SOD_CASE,
-        &[format!("region[0].particles={}", 2560 * scale), format!("region[1].particles={}", 320 * scale)],
+        &[
+            format!("region[0].particles={}", 2560 * scale),
+            format!("region[1].particles={}", 320 * scale),
+        ],
     )?;
     let mut sim = case_simulation_1d(&case);
     step_loop(&format!("sod N={}", case.particles.len()), &mut sim, steps)
@@ -125,14 +132,29 @@ pub fn bench_lattice3d(n: usize, steps: u64) -> Result<BenchResult, String> {
     for i in 0..n {
         for j in 0..n {
             for k in 0..n {
-                let x = [(i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx, (k as f64 + 0.5) * dx];
+                let x = [
+                    (i as f64 + 0.5) * dx,
+                    (j as f64 + 0.5) * dx,
+                    (k as f64 + 0.5) * dx,
+                ];
                 let r2 = (x[0] - 0.5).powi(2) + (x[1] - 0.5).powi(2) + (x[2] - 0.5).powi(2);
                 let p = 1.0 + 0.5 * (-r2 / 0.01).exp();
-                particles.push(InitialParticle { position: x, velocity: [0.0; 3], density: 1.0, specific_energy: p / (gamma - 1.0), mass: dx * dx * dx, material: 0 });
+                particles.push(InitialParticle {
+                    position: x,
+                    velocity: [0.0; 3],
+                    density: 1.0,
+                    specific_energy: p / (gamma - 1.0),
+                    mass: dx * dx * dx,
+                    material: 0,
+                });
             }
         }
     }
-    let materials = vec![Material { name: "ideal_gas".into(), eos: Eos::IdealGas(IdealGas::new(gamma).map_err(|e| e.to_string())?), explosive: None }];
+    let materials = vec![Material {
+        name: "ideal_gas".into(),
+        eos: Eos::IdealGas(IdealGas::new(gamma).map_err(|e| e.to_string())?),
+        explosive: None,
+    }];
     let mut sim = Simulation::new(
         Planar::<3, _>::new(CubicSpline),
         CellList::<3>::default(),
@@ -149,23 +171,43 @@ pub fn bench_lattice3d(n: usize, steps: u64) -> Result<BenchResult, String> {
 
 /// The `undex bench` command.
 pub fn command(which: &str, steps: Option<u64>, threads: &[usize], json: bool) -> i32 {
-    let threads = if threads.is_empty() { vec![1, 2] } else { threads.to_vec() };
+    let threads = if threads.is_empty() {
+        vec![1, 2]
+    } else {
+        threads.to_vec()
+    };
     type Run = Box<dyn Fn() -> Result<Vec<BenchResult>, String> + Send + Sync>;
     let runs: Vec<(&str, Run)> = vec![
-        ("sod", Box::new(move || Ok(vec![bench_sod(1, steps.unwrap_or(1500))?]))),
+        (
+            "sod",
+            Box::new(move || Ok(vec![bench_sod(1, steps.unwrap_or(1500))?])),
+        ),
         (
             "sod-scaling",
-            Box::new(move || (0..4).map(|k| bench_sod(1 << k, steps.unwrap_or(300))).collect::<Result<Vec<_>, _>>()),
+            Box::new(move || {
+                (0..4)
+                    .map(|k| bench_sod(1 << k, steps.unwrap_or(300)))
+                    .collect::<Result<Vec<_>, _>>()
+            }),
         ),
-        ("lattice3d", Box::new(move || Ok(vec![bench_lattice3d(46, steps.unwrap_or(20))?]))),
+        (
+            "lattice3d",
+            Box::new(move || Ok(vec![bench_lattice3d(46, steps.unwrap_or(20))?])),
+        ),
     ];
     let known: Vec<&str> = runs.iter().map(|(n, _)| *n).collect();
     if which != "all" && !known.contains(&which) {
-        eprintln!("error: unknown benchmark \"{which}\"; allowed: all, {}", known.join(", "));
+        eprintln!(
+            "error: unknown benchmark \"{which}\"; allowed: all, {}",
+            known.join(", ")
+        );
         return crate::cli::EXIT_BAD_INPUT;
     }
     if !json {
-        println!("{:<22} {:>8} {:>7} {:>8} {:>10} {:>14} {:>14}", "benchmark", "N", "steps", "threads", "wall [s]", "particle-st/s", "pairs/s");
+        println!(
+            "{:<22} {:>8} {:>7} {:>8} {:>10} {:>14} {:>14}",
+            "benchmark", "N", "steps", "threads", "wall [s]", "particle-st/s", "pairs/s"
+        );
     }
     for (name, run) in &runs {
         if which != "all" && which != *name {

@@ -71,7 +71,13 @@ pub struct Checkpoint {
 }
 
 impl Checkpoint {
-    pub fn new(case_path: &Path, case_text: &str, draw_figures: bool, state: &ParticleState<1>, record: &RunRecord) -> Self {
+    pub fn new(
+        case_path: &Path,
+        case_text: &str,
+        draw_figures: bool,
+        state: &ParticleState<1>,
+        record: &RunRecord,
+    ) -> Self {
         let s = state;
         Checkpoint {
             code_version: env!("CARGO_PKG_VERSION").to_string(),
@@ -111,7 +117,11 @@ impl Checkpoint {
             mass: c.mass.clone(),
             position: c.position.iter().map(|&x| [x]).collect(),
             half: (0..n)
-                .map(|i| HalfStep { velocity: [c.half_velocity[i]], density: c.half_density[i], specific_energy: c.half_energy[i] })
+                .map(|i| HalfStep {
+                    velocity: [c.half_velocity[i]],
+                    density: c.half_density[i],
+                    specific_energy: c.half_energy[i],
+                })
                 .collect(),
             previous_rates: (0..n)
                 .map(|i| Rates {
@@ -152,7 +162,8 @@ impl Checkpoint {
         if version != FORMAT_VERSION {
             return Err(format!("checkpoint format {version} is not supported (this undex reads format {FORMAT_VERSION})"));
         }
-        let c: Checkpoint = postcard::from_bytes(&bytes[12..]).map_err(|e| format!("corrupt checkpoint: {e}"))?;
+        let c: Checkpoint =
+            postcard::from_bytes(&bytes[12..]).map_err(|e| format!("corrupt checkpoint: {e}"))?;
         let n = c.state.id.len();
         let s = &c.state;
         let lens = [
@@ -199,7 +210,11 @@ mod tests {
         s.step = 42;
         s.previous_dt = 3e-10;
         s.lighting_time[2] = 7e-7;
-        let rec = RunRecord { gauge_time: vec![0.0, 1e-9], gauge_pressure: vec![vec![1.0, 2.0]], ..Default::default() };
+        let rec = RunRecord {
+            gauge_time: vec![0.0, 1e-9],
+            gauge_pressure: vec![vec![1.0, 2.0]],
+            ..Default::default()
+        };
         let c = Checkpoint::new(Path::new("case.toml"), "[case]", true, &s, &rec);
         let back = Checkpoint::from_bytes(&c.to_bytes()).unwrap();
         assert_eq!(back, c);

@@ -16,7 +16,11 @@ pub const EXIT_FAILED: i32 = 3;
 pub const EXIT_STOPPED: i32 = 4;
 
 #[derive(Parser)]
-#[command(name = "undex", version, about = "SPH simulation of high-explosive detonation and underwater explosion (SI units throughout)")]
+#[command(
+    name = "undex",
+    version,
+    about = "SPH simulation of high-explosive detonation and underwater explosion (SI units throughout)"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -190,11 +194,25 @@ pub fn main() -> i32 {
         Ok(c) => c,
         Err(e) => {
             let _ = e.print();
-            return if e.use_stderr() { EXIT_BAD_INPUT } else { EXIT_OK };
+            return if e.use_stderr() {
+                EXIT_BAD_INPUT
+            } else {
+                EXIT_OK
+            };
         }
     };
     match cli.command {
-        Command::Run { case, out, set, force, threads, checkpoint_every, quiet, no_figures, stop_after } => {
+        Command::Run {
+            case,
+            out,
+            set,
+            force,
+            threads,
+            checkpoint_every,
+            quiet,
+            no_figures,
+            stop_after,
+        } => {
             let case = match load_case(&case, &set) {
                 Ok(c) => c,
                 Err(e) => {
@@ -232,12 +250,45 @@ pub fn main() -> i32 {
         Command::Check { case, set } => match load_case(&case, &set) {
             Ok(c) => {
                 println!("{}: ok", case.display());
-                println!("  case: {} ({:?}, {}D)", c.name(), c.geometry(), c.spec.case.dimension);
-                println!("  particles: {}", c.particles.len());
-                for m in &c.materials {
-                    println!("  material: {} ({}{})", m.name, m.eos.name(), if m.explosive.is_some() { ", explosive" } else { "" });
+                println!(
+                    "  case: {} ({:?}, {}D)",
+                    c.name(),
+                    c.geometry(),
+                    c.spec.case.dimension
+                );
+                if let Some(d) = &c.spec.case.description {
+                    println!("  description: {}", d.trim());
                 }
-                println!("  end time: {:e} s, {} output times, {} gauges", c.end_time(), c.output_times.len(), c.gauges.len());
+                println!("  particles: {}", c.particles.len());
+                for (i, r) in c.spec.regions.iter().enumerate() {
+                    let name = r
+                        .name
+                        .as_deref()
+                        .map(|n| format!(" ({n})"))
+                        .unwrap_or_default();
+                    println!(
+                        "  region[{i}]{name}: {} on [{}, {}] m",
+                        r.material, r.x_min_m, r.x_max_m
+                    );
+                }
+                for m in &c.materials {
+                    println!(
+                        "  material: {} ({}{})",
+                        m.name,
+                        m.eos.name(),
+                        if m.explosive.is_some() {
+                            ", explosive"
+                        } else {
+                            ""
+                        }
+                    );
+                }
+                println!(
+                    "  end time: {:e} s, {} output times, {} gauges",
+                    c.end_time(),
+                    c.output_times.len(),
+                    c.gauges.len()
+                );
                 EXIT_OK
             }
             Err(e) => {
@@ -245,7 +296,13 @@ pub fn main() -> i32 {
                 EXIT_BAD_INPUT
             }
         },
-        Command::Resume { dir, threads, checkpoint_every, quiet, stop_after } => {
+        Command::Resume {
+            dir,
+            threads,
+            checkpoint_every,
+            quiet,
+            stop_after,
+        } => {
             let path = dir.join("checkpoint/checkpoint.bin");
             let bytes = match std::fs::read(&path) {
                 Ok(b) => b,
@@ -291,7 +348,12 @@ pub fn main() -> i32 {
                 bar: None,
                 stop_after,
             };
-            eprintln!("undex: resuming {} from t = {:e} s (step {})", case.name(), ck.time(), ck.step());
+            eprintln!(
+                "undex: resuming {} from t = {:e} s (step {})",
+                case.name(),
+                ck.time(),
+                ck.step()
+            );
             match resume_case(&case, &opts, ck) {
                 Ok(outcome) => {
                     report(&case, &outcome);
@@ -303,16 +365,43 @@ pub fn main() -> i32 {
                 }
             }
         }
-        Command::Reproduce { out, quick, force, jobs, quiet } => {
-            let dir = out.unwrap_or_else(|| PathBuf::from(if quick { "runs/reproduce-quick" } else { "runs/reproduce" }));
+        Command::Reproduce {
+            out,
+            quick,
+            force,
+            jobs,
+            quiet,
+        } => {
+            let dir = out.unwrap_or_else(|| {
+                PathBuf::from(if quick {
+                    "runs/reproduce-quick"
+                } else {
+                    "runs/reproduce"
+                })
+            });
             if let Err(e) = crate::output::prepare_output_dir(&dir, force) {
                 eprintln!("error: {e}");
                 return EXIT_BAD_INPUT;
             }
             crate::reproduce::command(&dir, quick, jobs, !quiet, Some(install_signal_handlers()))
         }
-        Command::Bench { which, steps, threads, json } => crate::bench::command(&which, steps, &threads, json),
-        Command::Reference { which: ReferenceCommand::Taylor { time, material, end, points, x_max, out } } => {
+        Command::Bench {
+            which,
+            steps,
+            threads,
+            json,
+        } => crate::bench::command(&which, steps, &threads, json),
+        Command::Reference {
+            which:
+                ReferenceCommand::Taylor {
+                    time,
+                    material,
+                    end,
+                    points,
+                    x_max,
+                    out,
+                },
+        } => {
             use undex_core::reference::taylor_wave::TaylorEnd;
             let end = match end.as_str() {
                 "rigid-wall" => TaylorEnd::RigidWall,
@@ -323,7 +412,9 @@ pub fn main() -> i32 {
                 }
             };
             let mut buf = Vec::new();
-            if let Err(e) = crate::reference_cmd::taylor(&material, time, end, points, x_max, &mut buf) {
+            if let Err(e) =
+                crate::reference_cmd::taylor(&material, time, end, points, x_max, &mut buf)
+            {
                 eprintln!("error: {e}");
                 return EXIT_BAD_INPUT;
             }
@@ -344,8 +435,16 @@ pub fn main() -> i32 {
         }
         Command::Materials => {
             for name in crate::materials::library_names() {
-                let d = crate::materials::library_material(name).and_then(|r| r.ok()).and_then(|m| m.description).unwrap_or_default();
-                println!("{name:24} {d}");
+                let Some(Ok(m)) = crate::materials::library_material(name) else {
+                    continue;
+                };
+                println!("{name:24} {}", m.description.as_deref().unwrap_or_default());
+                if let Some(src) = &m.source {
+                    println!("{:24}   source: {}", "", src.trim());
+                }
+                if let Some(notes) = &m.notes {
+                    println!("{:24}   notes: {}", "", notes.trim());
+                }
             }
             EXIT_OK
         }

@@ -16,7 +16,12 @@ use serde_json::Value;
 use std::path::Path;
 
 /// Draw the figures the case asks for; returns their paths relative to `dir`.
-pub fn case_figures(case: &Case, dir: &Path, record: &RunRecord, summary: &Value) -> Result<Vec<String>, String> {
+pub fn case_figures(
+    case: &Case,
+    dir: &Path,
+    record: &RunRecord,
+    summary: &Value,
+) -> Result<Vec<String>, String> {
     let _ = summary;
     std::fs::create_dir_all(dir.join("figures")).map_err(|e| format!("{}: {e}", dir.display()))?;
     let profiles: Vec<Profile> = record
@@ -24,13 +29,20 @@ pub fn case_figures(case: &Case, dir: &Path, record: &RunRecord, summary: &Value
         .iter()
         .map(|(t, p)| read_profile(&dir.join(p), *t))
         .collect::<Result<_, _>>()?;
-    let title = case.spec.case.title.clone().unwrap_or_else(|| case.name().to_string());
+    let title = case
+        .spec
+        .case
+        .title
+        .clone()
+        .unwrap_or_else(|| case.name().to_string());
     let mut files = Vec::new();
     for set in &case.spec.output.figures {
         match set.as_str() {
             "profiles" => {
                 let rel = "figures/profiles.png".to_string();
-                profiles_figure(&title, &profiles).save_png(&dir.join(&rel)).map_err(|e| e.to_string())?;
+                profiles_figure(&title, &profiles)
+                    .save_png(&dir.join(&rel))
+                    .map_err(|e| e.to_string())?;
                 files.push(rel);
             }
             "exact" => {
@@ -42,7 +54,9 @@ pub fn case_figures(case: &Case, dir: &Path, record: &RunRecord, summary: &Value
             }
             "gauges" if !case.gauges.is_empty() => {
                 let rel = "figures/gauges.png".to_string();
-                gauges_figure(case, &title, record).save_png(&dir.join(&rel)).map_err(|e| e.to_string())?;
+                gauges_figure(case, &title, record)
+                    .save_png(&dir.join(&rel))
+                    .map_err(|e| e.to_string())?;
                 files.push(rel);
             }
             _ => {}
@@ -68,7 +82,9 @@ pub fn profiles_figure(title: &str, profiles: &[Profile]) -> Figure {
         let mut p = Panel::new("x [m]", y).legend(n <= 16);
         for (k, prof) in profiles.iter().enumerate() {
             let pts = prof.x.iter().zip(f(prof)).map(|(&x, &v)| (x, v)).collect();
-            p = p.with_series(Series::line(time_label(prof.time), pts).color(sequential_color(k, n)));
+            p = p.with_series(
+                Series::line(time_label(prof.time), pts).color(sequential_color(k, n)),
+            );
         }
         p
     };
@@ -76,16 +92,26 @@ pub fn profiles_figure(title: &str, profiles: &[Profile]) -> Figure {
         .with_panel(panel("pressure [Pa]", |p| &p.pressure))
         .with_panel(panel("density [kg/m³]", |p| &p.density))
         .with_panel(panel("velocity [m/s]", |p| &p.velocity))
-        .with_panel(panel("specific internal energy [J/kg]", |p| &p.specific_energy))
+        .with_panel(panel("specific internal energy [J/kg]", |p| {
+            &p.specific_energy
+        }))
         .columns(2)
 }
 
-fn exact_figure(case: &Case, title: &str, last: Option<&Profile>) -> Result<Option<Figure>, String> {
+fn exact_figure(
+    case: &Case,
+    title: &str,
+    last: Option<&Profile>,
+) -> Result<Option<Figure>, String> {
     let Some(p) = last else { return Ok(None) };
-    let Some(kind) = case.spec.analysis.as_ref().map(|a| a.kind) else { return Ok(None) };
+    let Some(kind) = case.spec.analysis.as_ref().map(|a| a.kind) else {
+        return Ok(None);
+    };
     let x_lo = p.x.iter().cloned().fold(f64::INFINITY, f64::min);
     let x_hi = p.x.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-    let xs: Vec<f64> = (0..=2000).map(|k| x_lo + (x_hi - x_lo) * k as f64 / 2000.0).collect();
+    let xs: Vec<f64> = (0..=2000)
+        .map(|k| x_lo + (x_hi - x_lo) * k as f64 / 2000.0)
+        .collect();
     let exact: Vec<[f64; 4]> = match kind {
         AnalysisKind::Sod => {
             let (ex, x0) = crate::analysis::sod::exact_solution(case)?;
@@ -96,25 +122,35 @@ fn exact_figure(case: &Case, title: &str, last: Option<&Profile>) -> Result<Opti
             xs.iter()
                 .map(|&x| {
                     let s = ex.sample((x - x0) / p.time);
-                    [s.pressure, s.density, s.velocity, s.pressure / ((g - 1.0) * s.density)]
+                    [
+                        s.pressure,
+                        s.density,
+                        s.velocity,
+                        s.pressure / ((g - 1.0) * s.density),
+                    ]
                 })
                 .collect()
         }
         AnalysisKind::Noh | AnalysisKind::Sedov => {
             let g = crate::analysis::noh::ideal_gas_gamma(case)?;
-            let sample: Box<dyn Fn(f64) -> undex_core::reference::riemann_ideal_gas::GasState> = if kind == AnalysisKind::Noh {
-                let ex = crate::analysis::noh::exact_solution(case)?;
-                Box::new(move |r| ex.sample(r, p.time))
-            } else {
-                let ex = crate::analysis::sedov::exact_solution(case)?;
-                Box::new(move |r| ex.sample(r, p.time))
-            };
+            let sample: Box<dyn Fn(f64) -> undex_core::reference::riemann_ideal_gas::GasState> =
+                if kind == AnalysisKind::Noh {
+                    let ex = crate::analysis::noh::exact_solution(case)?;
+                    Box::new(move |r| ex.sample(r, p.time))
+                } else {
+                    let ex = crate::analysis::sedov::exact_solution(case)?;
+                    Box::new(move |r| ex.sample(r, p.time))
+                };
             let rho_floor = 1e-2 * sample(x_hi).density;
             xs.iter()
                 .map(|&r| {
                     let s = sample(r);
                     // e = p/((γ−1)ρ) is unbounded at the Sedov centre (ρ → 0, p finite).
-                    let e = if s.density > rho_floor { s.pressure / ((g - 1.0) * s.density) } else { f64::NAN };
+                    let e = if s.density > rho_floor {
+                        s.pressure / ((g - 1.0) * s.density)
+                    } else {
+                        f64::NAN
+                    };
                     [s.pressure, s.density, s.velocity, e]
                 })
                 .collect()
@@ -124,16 +160,34 @@ fn exact_figure(case: &Case, title: &str, last: Option<&Profile>) -> Result<Opti
     let panel = |k: usize, y: &str, sph: &Vec<f64>| {
         Panel::new("x [m]", y)
             .legend(true)
-            .with_series(Series::line("SPH", p.x.iter().zip(sph).map(|(&x, &v)| (x, v)).collect()).markers().color(categorical_color(0)))
-            .with_series(Series::line("exact", xs.iter().zip(&exact).map(|(&x, e)| (x, e[k])).collect()).color(categorical_color(1)))
+            .with_series(
+                Series::line("SPH", p.x.iter().zip(sph).map(|(&x, &v)| (x, v)).collect())
+                    .markers()
+                    .color(categorical_color(0)),
+            )
+            .with_series(
+                Series::line(
+                    "exact",
+                    xs.iter().zip(&exact).map(|(&x, e)| (x, e[k])).collect(),
+                )
+                .color(categorical_color(1)),
+            )
     };
     Ok(Some(
-        Figure::new(format!("{title}: {} against the exact solution", time_label(p.time)), 1400, 1000)
-            .with_panel(panel(0, "pressure [Pa]", &p.pressure))
-            .with_panel(panel(1, "density [kg/m³]", &p.density))
-            .with_panel(panel(2, "velocity [m/s]", &p.velocity))
-            .with_panel(panel(3, "specific internal energy [J/kg]", &p.specific_energy))
-            .columns(2),
+        Figure::new(
+            format!("{title}: {} against the exact solution", time_label(p.time)),
+            1400,
+            1000,
+        )
+        .with_panel(panel(0, "pressure [Pa]", &p.pressure))
+        .with_panel(panel(1, "density [kg/m³]", &p.density))
+        .with_panel(panel(2, "velocity [m/s]", &p.velocity))
+        .with_panel(panel(
+            3,
+            "specific internal energy [J/kg]",
+            &p.specific_energy,
+        ))
+        .columns(2),
     ))
 }
 
@@ -141,8 +195,16 @@ fn gauges_figure(case: &Case, title: &str, record: &RunRecord) -> Figure {
     let mut panel = Panel::new("time [s]", "pressure [Pa]").legend(case.gauges.len() <= 16);
     let n = case.gauges.len();
     for (k, g) in case.gauges.iter().enumerate() {
-        let pts = record.gauge_time.iter().zip(&record.gauge_pressure[k]).map(|(&t, &p)| (t, p)).collect();
-        panel = panel.with_series(Series::line(format!("{} (x = {} m)", g.name, g.position), pts).color(sequential_color(k, n)));
+        let pts = record
+            .gauge_time
+            .iter()
+            .zip(&record.gauge_pressure[k])
+            .map(|(&t, &p)| (t, p))
+            .collect();
+        panel = panel.with_series(
+            Series::line(format!("{} (x = {} m)", g.name, g.position), pts)
+                .color(sequential_color(k, n)),
+        );
     }
     Figure::new(format!("{title}: gauge pressure histories"), 1200, 700).with_panel(panel)
 }

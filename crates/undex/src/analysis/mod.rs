@@ -17,7 +17,9 @@ use crate::case::schema::AnalysisKind;
 
 /// Analyse a completed run; `None` when the case asks for no analysis.
 pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Option<Value>, String> {
-    let Some(spec) = &case.spec.analysis else { return Ok(None) };
+    let Some(spec) = &case.spec.analysis else {
+        return Ok(None);
+    };
     match spec.kind {
         AnalysisKind::Sod => sod::analyse(case, dir, record).map(Some),
         AnalysisKind::SlabDetonation => slab::analyse(case, dir, record).map(Some),

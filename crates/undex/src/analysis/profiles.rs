@@ -21,8 +21,17 @@ pub struct Profile {
 pub fn read_profile(path: &Path, time: f64) -> Result<Profile, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().ok_or_else(|| format!("{}: empty file", path.display()))?.split(',').collect();
-    let col = |name: &str| header.iter().position(|h| *h == name).ok_or_else(|| format!("{}: no column {name}", path.display()));
+    let header: Vec<&str> = lines
+        .next()
+        .ok_or_else(|| format!("{}: empty file", path.display()))?
+        .split(',')
+        .collect();
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| *h == name)
+            .ok_or_else(|| format!("{}: no column {name}", path.display()))
+    };
     let (ix, ir, iv, ip, iu, ih, ib, im) = (
         col("x_m")?,
         col("density_kg_m3")?,
@@ -33,11 +42,16 @@ pub fn read_profile(path: &Path, time: f64) -> Result<Profile, String> {
         col("burn_fraction")?,
         col("material")?,
     );
-    let mut p = Profile { time, ..Default::default() };
+    let mut p = Profile {
+        time,
+        ..Default::default()
+    };
     for (k, line) in lines.enumerate() {
         let f: Vec<&str> = line.split(',').collect();
         let num = |i: usize| -> Result<f64, String> {
-            f.get(i).and_then(|s| s.parse().ok()).ok_or_else(|| format!("{}: bad number on line {}", path.display(), k + 2))
+            f.get(i)
+                .and_then(|s| s.parse().ok())
+                .ok_or_else(|| format!("{}: bad number on line {}", path.display(), k + 2))
         };
         p.x.push(num(ix)?);
         p.density.push(num(ir)?);

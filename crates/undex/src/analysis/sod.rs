@@ -29,23 +29,35 @@ pub fn exact_solution(case: &Case) -> Result<(IdealGasRiemann, f64), String> {
             (None, Some(u)) => (gamma - 1.0) * rho * u,
             _ => return Err("region pressure missing".into()),
         };
-        Ok(GasState { density: rho, velocity: r.velocity_m_s, pressure: p })
+        Ok(GasState {
+            density: rho,
+            velocity: r.velocity_m_s,
+            pressure: p,
+        })
     };
-    Ok((IdealGasRiemann::new(state(0)?, state(1)?, gamma)?, regions[0].x_max_m))
+    Ok((
+        IdealGasRiemann::new(state(0)?, state(1)?, gamma)?,
+        regions[0].x_max_m,
+    ))
 }
 
 /// L1 density error: mean over particles of |ρ − ρ_exact(x, t)|.
 pub fn l1_density(p: &Profile, exact: &IdealGasRiemann, x0: f64) -> f64 {
     let t = p.time;
-    let sum: f64 = p
-        .x
-        .iter()
-        .zip(&p.density)
-        .map(|(&x, &rho)| {
-            let e = if t > 0.0 { exact.sample((x - x0) / t) } else if x < x0 { exact.left() } else { exact.right() };
-            (rho - e.density).abs()
-        })
-        .sum();
+    let sum: f64 =
+        p.x.iter()
+            .zip(&p.density)
+            .map(|(&x, &rho)| {
+                let e = if t > 0.0 {
+                    exact.sample((x - x0) / t)
+                } else if x < x0 {
+                    exact.left()
+                } else {
+                    exact.right()
+                };
+                (rho - e.density).abs()
+            })
+            .sum();
     sum / p.x.len() as f64
 }
 

@@ -58,10 +58,6 @@ impl Case {
     pub fn geometry(&self) -> GeometryKind {
         self.spec.case.geometry
     }
-    /// Index of the material called `name`.
-    pub fn material_index(&self, name: &str) -> Option<usize> {
-        self.materials.iter().position(|m| m.name == name)
-    }
 }
 
 struct Checker<'a> {
@@ -128,7 +124,10 @@ fn cell_widths(region: &RegionSpec, length: f64) -> Vec<f64> {
         let n = (length / s).round().max(1.0) as usize;
         return vec![length / n as f64; n];
     }
-    let g = region.grading.as_ref().expect("checked: one spacing rule is given");
+    let g = region
+        .grading
+        .as_ref()
+        .expect("checked: one spacing rule is given");
     let mut widths = Vec::new();
     let mut sum = 0.0;
     let mut w = g.first_spacing_m;
@@ -167,7 +166,13 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
     if spec.case.name.trim().is_empty() {
         return Err(ck.err("case.name", "must not be empty"));
     }
-    if spec.case.name.starts_with('.') || !spec.case.name.chars().all(|c| c.is_ascii_alphanumeric() || "_-.".contains(c)) {
+    if spec.case.name.starts_with('.')
+        || !spec
+            .case
+            .name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || "_-.".contains(c))
+    {
         return Err(ck.err(
             "case.name",
             format!("\"{}\" may contain only letters, digits, '_', '-' and '.' (no '/' or spaces), and not start with '.': it names the default output directory runs/<name>", spec.case.name),
@@ -191,14 +196,23 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
         let field = format!("time.output_times_s[{i}]");
         ck.non_negative(&field, t)?;
         if t > end * (1.0 + 1e-12) {
-            return Err(ck.err(&field, format!("{t} s is after the end time time.end_s = {end} s")));
+            return Err(ck.err(
+                &field,
+                format!("{t} s is after the end time time.end_s = {end} s"),
+            ));
         }
         output_times.push(t.min(end));
     }
     if let Some(dt) = spec.time.output_interval_s {
         ck.positive("time.output_interval_s", dt)?;
         if end / dt > 1e5 {
-            return Err(ck.err("time.output_interval_s", format!("{dt} s gives {:.0} outputs; at most 100000 are allowed", end / dt)));
+            return Err(ck.err(
+                "time.output_interval_s",
+                format!(
+                    "{dt} s gives {:.0} outputs; at most 100000 are allowed",
+                    end / dt
+                ),
+            ));
         }
         let mut k = 1.0;
         while k * dt <= end * (1.0 + 1e-9) {
@@ -221,14 +235,19 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
         smoothing_length: match s.smoothing_length {
             SmoothingLengthKind::Variable => SmoothingLengthLaw::Density,
             SmoothingLengthKind::Constant => SmoothingLengthLaw::Constant,
-            SmoothingLengthKind::VariableNotBelowInitial => SmoothingLengthLaw::DensityNotBelowInitial,
+            SmoothingLengthKind::VariableNotBelowInitial => {
+                SmoothingLengthLaw::DensityNotBelowInitial
+            }
         },
         max_h_factor: match s.max_h_factor {
             None => None,
             Some(f) => {
                 ck.positive("scheme.max_h_factor", f)?;
                 if f < 1.0 {
-                    return Err(ck.err("scheme.max_h_factor", format!("must be >= 1 (a multiple of the initial h), got {f}")));
+                    return Err(ck.err(
+                        "scheme.max_h_factor",
+                        format!("must be >= 1 (a multiple of the initial h), got {f}"),
+                    ));
                 }
                 Some(f)
             }
@@ -246,26 +265,38 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
             DensityKind::Summation => DensityMethod::Summation,
         },
         cfl: ck.positive("scheme.cfl", s.cfl)?,
-        viscosity: MonaghanViscosity {
-            alpha: ck.non_negative("scheme.viscosity.alpha", s.viscosity.alpha)?,
-            beta: ck.non_negative("scheme.viscosity.beta", s.viscosity.beta)?,
-            eta_factor: ck.positive("scheme.viscosity.eta_factor", s.viscosity.eta_factor)?,
+        // One viscosity model so far: the match makes a new one a compile error here.
+        viscosity: match s.viscosity.model {
+            ViscosityModel::Monaghan => MonaghanViscosity {
+                alpha: ck.non_negative("scheme.viscosity.alpha", s.viscosity.alpha)?,
+                beta: ck.non_negative("scheme.viscosity.beta", s.viscosity.beta)?,
+                eta_factor: ck.positive("scheme.viscosity.eta_factor", s.viscosity.eta_factor)?,
+            },
         },
         conduction: match s.conduction.model {
             ConductionModel::None => None,
-            ConductionModel::Price2008 => {
-                Some(PriceConductivity { alpha_u: ck.non_negative("scheme.conduction.alpha_u", s.conduction.alpha_u)? })
-            }
+            ConductionModel::Price2008 => Some(PriceConductivity {
+                alpha_u: ck.non_negative("scheme.conduction.alpha_u", s.conduction.alpha_u)?,
+            }),
         },
         min_time_step: ck.positive("scheme.min_time_step_s", s.min_time_step_s)?,
     };
     if scheme.cfl > 1.0 {
-        return Err(ck.err("scheme.cfl", format!("{} is above 1; the leapfrog is unstable there (the seed uses 0.3)", scheme.cfl)));
+        return Err(ck.err(
+            "scheme.cfl",
+            format!(
+                "{} is above 1; the leapfrog is unstable there (the seed uses 0.3)",
+                scheme.cfl
+            ),
+        ));
     }
 
     // --- regions and materials
     if spec.regions.is_empty() {
-        return Err(ck.err("region", "the case has no [[region]]: at least one is needed"));
+        return Err(ck.err(
+            "region",
+            "the case has no [[region]]: at least one is needed",
+        ));
     }
     let mut materials: Vec<Material> = Vec::new();
     let mut region_material = Vec::new();
@@ -281,10 +312,18 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
                         Some(Err(e)) => return Err(ck.err(&field, e)),
                         None => {
                             let mut known: Vec<String> = spec.materials.keys().cloned().collect();
-                            known.extend(crate::materials::library_names().iter().map(|s| s.to_string()));
+                            known.extend(
+                                crate::materials::library_names()
+                                    .iter()
+                                    .map(|s| s.to_string()),
+                            );
                             return Err(ck.err(
                                 &field,
-                                format!("unknown material \"{}\"; known materials: {}", r.material, known.join(", ")),
+                                format!(
+                                    "unknown material \"{}\"; known materials: {}",
+                                    r.material,
+                                    known.join(", ")
+                                ),
                             ));
                         }
                     },
@@ -314,12 +353,25 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
         ck.finite(&f("x_min_m"), r.x_min_m)?;
         ck.finite(&f("x_max_m"), r.x_max_m)?;
         if r.x_max_m <= r.x_min_m {
-            return Err(ck.err(&f("x_max_m"), format!("must be greater than x_min_m ({} <= {}): the region is empty", r.x_max_m, r.x_min_m)));
+            return Err(ck.err(
+                &f("x_max_m"),
+                format!(
+                    "must be greater than x_min_m ({} <= {}): the region is empty",
+                    r.x_max_m, r.x_min_m
+                ),
+            ));
         }
         if spherical && r.x_min_m < 0.0 {
-            return Err(ck.err(&f("x_min_m"), format!("is a radius in spherical geometry and must be >= 0, got {}", r.x_min_m)));
+            return Err(ck.err(
+                &f("x_min_m"),
+                format!(
+                    "is a radius in spherical geometry and must be >= 0, got {}",
+                    r.x_min_m
+                ),
+            ));
         }
-        let rules = r.particles.is_some() as u8 + r.spacing_m.is_some() as u8 + r.grading.is_some() as u8;
+        let rules =
+            r.particles.is_some() as u8 + r.spacing_m.is_some() as u8 + r.grading.is_some() as u8;
         if rules != 1 {
             return Err(ck.err(
                 &format!("region[{i}]"),
@@ -328,7 +380,10 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
         }
         let length = r.x_max_m - r.x_min_m;
         if !length.is_finite() {
-            return Err(ck.err(&format!("region[{i}]"), format!("its length x_max_m − x_min_m is not finite ({length})")));
+            return Err(ck.err(
+                &format!("region[{i}]"),
+                format!("its length x_max_m − x_min_m is not finite ({length})"),
+            ));
         }
         let n = if let Some(n) = r.particles {
             if n == 0 {
@@ -344,7 +399,13 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
             ck.positive(&f("grading.max_spacing_m"), g.max_spacing_m)?;
             ck.finite(&f("grading.growth"), g.growth)?;
             if g.growth < 1.0 {
-                return Err(ck.err(&f("grading.growth"), format!("must be >= 1 (spacing grows away from the `from` end), got {}", g.growth)));
+                return Err(ck.err(
+                    &f("grading.growth"),
+                    format!(
+                        "must be >= 1 (spacing grows away from the `from` end), got {}",
+                        g.growth
+                    ),
+                ));
             }
             if g.max_spacing_m < g.first_spacing_m {
                 return Err(ck.err(&f("grading.max_spacing_m"), "must be >= first_spacing_m"));
@@ -362,7 +423,10 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
             ck.finite(&f("specific_energy_j_kg"), u)?;
         }
         if r.pressure_pa.is_some() && r.specific_energy_j_kg.is_some() {
-            return Err(ck.err(&f("pressure_pa"), "give pressure_pa or specific_energy_j_kg, not both"));
+            return Err(ck.err(
+                &f("pressure_pa"),
+                "give pressure_pa or specific_energy_j_kg, not both",
+            ));
         }
         ck.finite(&f("velocity_m_s"), r.velocity_m_s)?;
     }
@@ -386,13 +450,22 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
         if b.x_min_m < a.x_max_m - 1e-12 * (a.x_max_m - a.x_min_m) {
             return Err(ck.err(
                 &format!("region[{}].x_min_m", w[1]),
-                format!("region[{}] [{}, {}] m overlaps region[{}] [{}, {}] m", w[1], b.x_min_m, b.x_max_m, w[0], a.x_min_m, a.x_max_m),
+                format!(
+                    "region[{}] [{}, {}] m overlaps region[{}] [{}, {}] m",
+                    w[1], b.x_min_m, b.x_max_m, w[0], a.x_min_m, a.x_max_m
+                ),
             ));
         }
     }
     let extent = (
-        spec.regions.iter().map(|r| r.x_min_m).fold(f64::INFINITY, f64::min),
-        spec.regions.iter().map(|r| r.x_max_m).fold(f64::NEG_INFINITY, f64::max),
+        spec.regions
+            .iter()
+            .map(|r| r.x_min_m)
+            .fold(f64::INFINITY, f64::min),
+        spec.regions
+            .iter()
+            .map(|r| r.x_max_m)
+            .fold(f64::NEG_INFINITY, f64::max),
     );
 
     // --- particles
@@ -403,7 +476,15 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
         let mat = &materials[m_idx];
         let density = match r.density_kg_m3.or_else(|| reference_density(mat)) {
             Some(d) => d,
-            None => return Err(ck.err(&f("density_kg_m3"), format!("is required: material \"{}\" has no reference density", mat.name))),
+            None => {
+                return Err(ck.err(
+                    &f("density_kg_m3"),
+                    format!(
+                        "is required: material \"{}\" has no reference density",
+                        mat.name
+                    ),
+                ))
+            }
         };
         let specific_energy = match (r.specific_energy_j_kg, r.pressure_pa, &mat.explosive) {
             (Some(u), _, _) => u,
@@ -418,16 +499,29 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
             (None, None, Some(ex)) => ex.specific_energy,
             (None, None, None) => match &mat.eos {
                 undex_core::eos::Eos::WaterPolynomial(w) => w.specific_energy(density, 0.0),
-                _ => return Err(ck.err(&format!("region[{i}]"), "give pressure_pa or specific_energy_j_kg (the material has no default state)")),
+                _ => return Err(ck.err(
+                    &format!("region[{i}]"),
+                    "give pressure_pa or specific_energy_j_kg (the material has no default state)",
+                )),
             },
         };
-        let state_field = if r.pressure_pa.is_some() { f("pressure_pa") } else { f("specific_energy_j_kg") };
+        let state_field = if r.pressure_pa.is_some() {
+            f("pressure_pa")
+        } else {
+            f("specific_energy_j_kg")
+        };
         let c2 = mat.eos.sound_speed_squared(density, specific_energy);
         if !specific_energy.is_finite() {
-            return Err(ck.err(&format!("region[{i}]"), format!("the initial specific energy is not finite ({specific_energy} J/kg)")));
+            return Err(ck.err(
+                &format!("region[{i}]"),
+                format!("the initial specific energy is not finite ({specific_energy} J/kg)"),
+            ));
         }
         if !(c2 > 0.0 && c2.is_finite()) {
-            let given = r.pressure_pa.map(|p| format!("pressure_pa = {p} Pa")).unwrap_or_else(|| format!("specific_energy_j_kg = {specific_energy} J/kg"));
+            let given = r
+                .pressure_pa
+                .map(|p| format!("pressure_pa = {p} Pa"))
+                .unwrap_or_else(|| format!("specific_energy_j_kg = {specific_energy} J/kg"));
             return Err(ck.err(
                 &state_field,
                 format!("{given} (specific energy {specific_energy} J/kg at {density} kg/m³) has no real sound speed (c² = {c2:e}) in material \"{}\"", mat.name),
@@ -443,7 +537,11 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
             // a uniform set is within 0.1 % of ρ down to the centre, while the exact
             // volume (4π/3)(r₁³ − r₀³) makes the innermost particle 10 % too heavy. The
             // total differs from the exact mass by 1/(4 N²) relative.
-            let mass = if spherical { density * 4.0 * std::f64::consts::PI * centre * centre * w } else { density * w };
+            let mass = if spherical {
+                density * 4.0 * std::f64::consts::PI * centre * centre * w
+            } else {
+                density * w
+            };
             if !(mass.is_finite() && mass > 0.0 && centre.is_finite()) {
                 return Err(ck.err(&format!("region[{i}]"), format!("a particle at x = {centre} m gets mass {mass}: not a positive finite number (region too large or density too small)")));
             }
@@ -473,14 +571,24 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
             return Err(ck.err(&f("side"), "two boundaries on the same side"));
         }
         seen[side] = true;
-        let end = if b.side == Side::Min { extent.0 } else { extent.1 };
+        let end = if b.side == Side::Min {
+            extent.0
+        } else {
+            extent.1
+        };
         let pos = ck.finite(&f("position_m"), b.position_m.unwrap_or(end))?;
         let inside = match b.side {
             Side::Min => pos > extent.0 + 1e-12 * span,
             Side::Max => pos < extent.1 - 1e-12 * span,
         };
         if inside {
-            return Err(ck.err(&f("position_m"), format!("{pos} m is inside the particle set [{}, {}] m", extent.0, extent.1)));
+            return Err(ck.err(
+                &f("position_m"),
+                format!(
+                    "{pos} m is inside the particle set [{}, {}] m",
+                    extent.0, extent.1
+                ),
+            ));
         }
         match b.kind {
             BoundaryKind::Symmetry | BoundaryKind::Free if spherical && b.side == Side::Min => {
@@ -509,9 +617,18 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
         hi = ck.finite("domain.x_max_m", x)?;
     }
     if lo > extent.0 || hi < extent.1 {
-        return Err(ck.err("domain", format!("the domain [{lo}, {hi}] m does not contain the particles [{}, {}] m", extent.0, extent.1)));
+        return Err(ck.err(
+            "domain",
+            format!(
+                "the domain [{lo}, {hi}] m does not contain the particles [{}, {}] m",
+                extent.0, extent.1
+            ),
+        ));
     }
-    let bounds = Bounds { min: [lo], max: [hi] };
+    let bounds = Bounds {
+        min: [lo],
+        max: [hi],
+    };
 
     // --- gauges
     let mut gauges = Vec::new();
@@ -519,15 +636,30 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
         let f = format!("gauge[{i}].position_m");
         let x = ck.finite(&f, g.position_m)?;
         if x < extent.0 || x > extent.1 {
-            return Err(ck.err(&f, format!("{x} m is outside the material [{}, {}] m", extent.0, extent.1)));
+            return Err(ck.err(
+                &f,
+                format!(
+                    "{x} m is outside the material [{}, {}] m",
+                    extent.0, extent.1
+                ),
+            ));
         }
         if g.name.trim().is_empty() {
             return Err(ck.err(&format!("gauge[{i}].name"), "must not be empty"));
         }
         if let Some(k) = gauges.iter().position(|o: &Gauge| o.name == g.name) {
-            return Err(ck.err(&format!("gauge[{i}].name"), format!("\"{}\" is already the name of gauge[{k}]; gauge names must be unique", g.name)));
+            return Err(ck.err(
+                &format!("gauge[{i}].name"),
+                format!(
+                    "\"{}\" is already the name of gauge[{k}]; gauge names must be unique",
+                    g.name
+                ),
+            ));
         }
-        gauges.push(Gauge { name: g.name.clone(), position: x });
+        gauges.push(Gauge {
+            name: g.name.clone(),
+            position: x,
+        });
     }
     if let Some(dt) = spec.output.gauge_interval_s {
         ck.non_negative("output.gauge_interval_s", dt)?;
@@ -535,7 +667,9 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
 
     // --- detonation
     let explosive_region = spec.regions.iter().position(|r| {
-        materials[materials.iter().position(|m| m.name == r.material).unwrap()].explosive.is_some()
+        materials[materials.iter().position(|m| m.name == r.material).unwrap()]
+            .explosive
+            .is_some()
     });
     let detonation = match (&spec.detonation, explosive_region) {
         (None, Some(i)) => {
@@ -594,7 +728,13 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
     const FIGURES: &[&str] = &["profiles", "gauges", "exact", "peak_pressure"];
     for (i, f) in spec.output.figures.iter().enumerate() {
         if !FIGURES.contains(&f.as_str()) {
-            return Err(ck.err(&format!("output.figures[{i}]"), format!("unknown figure set \"{f}\"; allowed: {}", FIGURES.join(", "))));
+            return Err(ck.err(
+                &format!("output.figures[{i}]"),
+                format!(
+                    "unknown figure set \"{f}\"; allowed: {}",
+                    FIGURES.join(", ")
+                ),
+            ));
         }
     }
     if let Some(a) = &spec.analysis {
@@ -642,13 +782,22 @@ mod tests {
             velocity_m_s: 0.0,
             particles: None,
             spacing_m: None,
-            grading: Some(GradingSpec { first_spacing_m: 1e-3, growth: 1.02, max_spacing_m: 0.05, from: Side::Min }),
+            grading: Some(GradingSpec {
+                first_spacing_m: 1e-3,
+                growth: 1.02,
+                max_spacing_m: 0.05,
+                from: Side::Min,
+            }),
         };
         let w = cell_widths(&r, 10.0);
         let sum: f64 = w.iter().sum();
         assert!((sum - 10.0).abs() < 1e-9);
         assert!(w.windows(2).all(|p| p[1] >= p[0] * (1.0 - 1e-12)));
         let est = graded_count(r.grading.as_ref().unwrap(), 10.0);
-        assert!((est - w.len() as f64).abs() <= 2.0, "estimate {est} vs {}", w.len());
+        assert!(
+            (est - w.len() as f64).abs() <= 2.0,
+            "estimate {est} vs {}",
+            w.len()
+        );
     }
 }

@@ -16,7 +16,12 @@ pub struct InputError {
 
 impl InputError {
     pub fn new(file: &Path, field: Option<&str>, message: impl Into<String>) -> Self {
-        InputError { file: file.to_path_buf(), field: field.map(str::to_string), line: None, message: message.into() }
+        InputError {
+            file: file.to_path_buf(),
+            field: field.map(str::to_string),
+            line: None,
+            message: message.into(),
+        }
     }
 }
 
@@ -38,7 +43,11 @@ impl std::error::Error for InputError {}
 
 /// 1-based line of byte offset `pos` in `text`.
 pub fn line_of(text: &str, pos: usize) -> usize {
-    text[..pos.min(text.len())].bytes().filter(|&b| b == b'\n').count() + 1
+    text[..pos.min(text.len())]
+        .bytes()
+        .filter(|&b| b == b'\n')
+        .count()
+        + 1
 }
 
 /// Line of the key at a dotted path (`region[1].x_max_m`, or `region.1.x_max_m`) in a
@@ -51,7 +60,9 @@ pub fn locate(text: &str, field: &str) -> Option<usize> {
     let mut i = 0;
     while i < parts.len() {
         let PathPart::Key(k) = &parts[i] else { break };
-        let Some((key, value)) = table.get_key_value(k) else { break };
+        let Some((key, value)) = table.get_key_value(k) else {
+            break;
+        };
         span = key.span().or(span);
         if let Some(PathPart::Index(idx)) = parts.get(i + 1) {
             match value.as_array_of_tables().and_then(|a| a.get(*idx)) {

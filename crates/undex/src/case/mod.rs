@@ -7,5 +7,4 @@ pub mod load;
 pub mod schema;
 
 pub use build::Case;
-pub use error::InputError;
 pub use load::load_case;

@@ -57,17 +57,13 @@ pub enum Values<'a> {
 
 impl Values<'_> {
     /// Number of tuples (particles) in the array.
+    #[allow(clippy::len_without_is_empty)]
     pub fn len(&self) -> usize {
         match self {
             Values::Scalar(v) => v.len(),
             Values::Vector3(v) => v.len(),
             Values::Int(v) => v.len(),
         }
-    }
-
-    /// True when the array holds no tuples.
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
     }
 }
 
