@@ -175,11 +175,7 @@ impl<const D: usize> ParticleState<D> {
     /// permutation applied (new index k holds old particle perm[k]).
     pub fn sort_along_x(&mut self) -> Vec<usize> {
         let mut perm: Vec<usize> = (0..self.len()).collect();
-        perm.sort_by(|&a, &b| {
-            self.position[a][0]
-                .total_cmp(&self.position[b][0])
-                .then(self.id[a].cmp(&self.id[b]))
-        });
+        perm.sort_by(|&a, &b| self.position[a][0].total_cmp(&self.position[b][0]).then(self.id[a].cmp(&self.id[b])));
         self.reorder(&perm);
         perm
     }

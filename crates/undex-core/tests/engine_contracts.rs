@@ -65,14 +65,27 @@ fn tnt() -> Material {
     Material {
         name: "tnt".into(),
         eos: Eos::Jwl(jwl),
-        explosive: Some(Explosive { detonation_velocity: 6930.0, specific_energy: 4.29e6, density: 1630.0, cj_relative_volume: cj.relative_volume }),
+        explosive: Some(Explosive {
+            detonation_velocity: 6930.0,
+            specific_energy: 4.29e6,
+            density: 1630.0,
+            cj_relative_volume: cj.relative_volume,
+        }),
     }
 }
 
 fn water() -> Material {
     Material {
         name: "water".into(),
-        eos: Eos::WaterPolynomial(WaterPolynomial { a1: 2.2e9, a2: 9.54e9, a3: 1.457e10, b0: 0.28, b1: 0.28, rho0: 1000.0, pressure_floor: None }),
+        eos: Eos::WaterPolynomial(WaterPolynomial {
+            a1: 2.2e9,
+            a2: 9.54e9,
+            a3: 1.457e10,
+            b0: 0.28,
+            b1: 0.28,
+            rho0: 1000.0,
+            pressure_floor: None,
+        }),
         explosive: None,
     }
 }
@@ -82,11 +95,25 @@ fn sod(n: usize) -> Vec<InitialParticle<1>> {
     let mut p = Vec::new();
     for i in 0..n {
         let w = 0.5 / n as f64;
-        p.push(InitialParticle { position: [-0.5 + (i as f64 + 0.5) * w], velocity: [0.0], density: 1.0, specific_energy: 2.5, mass: w, material: 0 });
+        p.push(InitialParticle {
+            position: [-0.5 + (i as f64 + 0.5) * w],
+            velocity: [0.0],
+            density: 1.0,
+            specific_energy: 2.5,
+            mass: w,
+            material: 0,
+        });
     }
     for i in 0..n / 8 {
         let w = 4.0 / n as f64;
-        p.push(InitialParticle { position: [(i as f64 + 0.5) * w], velocity: [0.0], density: 0.125, specific_energy: 2.0, mass: 0.125 * w, material: 0 });
+        p.push(InitialParticle {
+            position: [(i as f64 + 0.5) * w],
+            velocity: [0.0],
+            density: 0.125,
+            specific_energy: 2.0,
+            mass: 0.125 * w,
+            material: 0,
+        });
     }
     p
 }
@@ -98,7 +125,14 @@ fn pressure_jump(n: usize) -> Vec<InitialParticle<1>> {
         .map(|i| {
             let x = -0.5 + (i as f64 + 0.5) * w;
             let p = if x < 0.0 { 1.0 } else { 0.1 };
-            InitialParticle { position: [x], velocity: [0.0], density: 1.0, specific_energy: p / 0.4, mass: w, material: 0 }
+            InitialParticle {
+                position: [x],
+                velocity: [0.0],
+                density: 1.0,
+                specific_energy: p / 0.4,
+                mass: w,
+                material: 0,
+            }
         })
         .collect()
 }
@@ -108,10 +142,24 @@ fn slab_in_water(n_he: usize) -> Vec<InitialParticle<1>> {
     let dx = 0.01 / n_he as f64;
     let mut p = Vec::new();
     for i in 0..n_he {
-        p.push(InitialParticle { position: [(i as f64 + 0.5) * dx], velocity: [0.0], density: 1630.0, specific_energy: 4.29e6, mass: 1630.0 * dx, material: 0 });
+        p.push(InitialParticle {
+            position: [(i as f64 + 0.5) * dx],
+            velocity: [0.0],
+            density: 1630.0,
+            specific_energy: 4.29e6,
+            mass: 1630.0 * dx,
+            material: 0,
+        });
     }
     for i in 0..2 * n_he {
-        p.push(InitialParticle { position: [0.01 + (i as f64 + 0.5) * dx], velocity: [0.0], density: 1000.0, specific_energy: 0.0, mass: 1000.0 * dx, material: 1 });
+        p.push(InitialParticle {
+            position: [0.01 + (i as f64 + 0.5) * dx],
+            velocity: [0.0],
+            density: 1000.0,
+            specific_energy: 0.0,
+            mass: 1000.0 * dx,
+            material: 1,
+        });
     }
     p
 }
@@ -137,16 +185,48 @@ fn walls() -> Vec<Boundary<1>> {
 #[test]
 fn a_time_step_allocates_nothing() {
     let _guard = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).start_handler(|_| ENROLLED.with(|e| e.set(true))).build().unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .start_handler(|_| ENROLLED.with(|e| e.set(true)))
+        .build()
+        .unwrap();
     pool.install(|| {
         ENROLLED.with(|e| e.set(true));
         let mut cases: Vec<Box<dyn FnMut() -> usize>> = Vec::new();
-        let mut s1 = Simulation::new(Planar::new(CubicSpline), SortedSweep::default(), SchemeConfig::default(), vec![gas()], None, walls(), None, ParticleState::new(&pressure_jump(800)), true);
+        let mut s1 = Simulation::new(
+            Planar::new(CubicSpline),
+            SortedSweep::default(),
+            SchemeConfig::default(),
+            vec![gas()],
+            None,
+            walls(),
+            None,
+            ParticleState::new(&pressure_jump(800)),
+            true,
+        );
         cases.push(Box::new(move || count(&mut s1)));
-        let scheme = SchemeConfig { density: DensityMethod::Summation, conduction: Some(PriceConductivity { alpha_u: 1.0 }), h_factor: 2.0, ..Default::default() };
-        let mut s2 = Simulation::new(Planar::new(CubicSpline), SortedSweep::default(), scheme, vec![gas()], None, walls(), None, ParticleState::new(&sod(512)), true);
+        let scheme = SchemeConfig {
+            density: DensityMethod::Summation,
+            conduction: Some(PriceConductivity { alpha_u: 1.0 }),
+            h_factor: 2.0,
+            ..Default::default()
+        };
+        let mut s2 = Simulation::new(
+            Planar::new(CubicSpline),
+            SortedSweep::default(),
+            scheme,
+            vec![gas()],
+            None,
+            walls(),
+            None,
+            ParticleState::new(&sod(512)),
+            true,
+        );
         cases.push(Box::new(move || count(&mut s2)));
-        let det = Detonation::Real { initiation: vec![Initiation::Plane { point: [0.0], normal: [1.0] }], rule: BurnRule::Ramp { width: 1.5 } };
+        let det = Detonation::Real {
+            initiation: vec![Initiation::Plane { point: [0.0], normal: [1.0] }],
+            rule: BurnRule::Ramp { width: 1.5 },
+        };
         let mut s3 = Simulation::new(
             Planar::new(CubicSpline),
             SortedSweep::default(),
@@ -168,7 +248,10 @@ fn a_time_step_allocates_nothing() {
             SortedSweep::default(),
             SchemeConfig::default(),
             vec![tnt(), water()],
-            Some(Detonation::Real { initiation: vec![Initiation::Point { position: [0.0] }], rule: BurnRule::Ramp { width: 1.5 } }),
+            Some(Detonation::Real {
+                initiation: vec![Initiation::Point { position: [0.0] }],
+                rule: BurnRule::Ramp { width: 1.5 },
+            }),
             vec![Boundary::Symmetry(SymmetryPlane::new([0.0], [1.0]))],
             None,
             ParticleState::new(&sphere),
@@ -204,7 +287,17 @@ fn one_and_two_threads_give_identical_bits() {
     let _guard = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     let one_d = |threads: usize| {
         rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(|| {
-            let mut s = Simulation::new(Planar::new(CubicSpline), SortedSweep::default(), SchemeConfig::default(), vec![gas()], None, walls(), None, ParticleState::new(&sod(36_000)), true);
+            let mut s = Simulation::new(
+                Planar::new(CubicSpline),
+                SortedSweep::default(),
+                SchemeConfig::default(),
+                vec![gas()],
+                None,
+                walls(),
+                None,
+                ParticleState::new(&sod(36_000)),
+                true,
+            );
             run(&mut s, 30);
             (s.state.position.clone(), s.state.half.clone(), s.current().to_vec())
         })
@@ -225,10 +318,27 @@ fn free_gas_conserves_mass_momentum_and_energy() {
         .map(|i| {
             let x = (i as f64 + 0.5) * dx;
             let pr = 1.0 + 2.0 * (-(x - 0.4f64).powi(2) / 0.005).exp();
-            InitialParticle { position: [x], velocity: [0.0], density: 1.0, specific_energy: pr / 0.4, mass: dx, material: 0 }
+            InitialParticle {
+                position: [x],
+                velocity: [0.0],
+                density: 1.0,
+                specific_energy: pr / 0.4,
+                mass: dx,
+                material: 0,
+            }
         })
         .collect();
-    let mut s = Simulation::new(Planar::new(CubicSpline), SortedSweep::default(), SchemeConfig::default(), vec![gas()], None, Vec::new(), None, ParticleState::new(&p), true);
+    let mut s = Simulation::new(
+        Planar::new(CubicSpline),
+        SortedSweep::default(),
+        SchemeConfig::default(),
+        vec![gas()],
+        None,
+        Vec::new(),
+        None,
+        ParticleState::new(&p),
+        true,
+    );
     s.evaluate().unwrap();
     let t0 = s.totals();
     run(&mut s, 400);

@@ -114,10 +114,7 @@ pub fn bench_sod(scale: u64, steps: u64) -> Result<BenchResult, String> {
     let case = embedded_case(
         "cases/verification/sod_shock_tube/case.toml",
         SOD_CASE,
-        &[
-            format!("region[0].particles={}", 2560 * scale),
-            format!("region[1].particles={}", 320 * scale),
-        ],
+        &[format!("region[0].particles={}", 2560 * scale), format!("region[1].particles={}", 320 * scale)],
     )?;
     let mut sim = case_simulation_1d(&case);
     step_loop(&format!("sod N={}", case.particles.len()), &mut sim, steps)
@@ -132,11 +129,7 @@ pub fn bench_lattice3d(n: usize, steps: u64) -> Result<BenchResult, String> {
     for i in 0..n {
         for j in 0..n {
             for k in 0..n {
-                let x = [
-                    (i as f64 + 0.5) * dx,
-                    (j as f64 + 0.5) * dx,
-                    (k as f64 + 0.5) * dx,
-                ];
+                let x = [(i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx, (k as f64 + 0.5) * dx];
                 let r2 = (x[0] - 0.5).powi(2) + (x[1] - 0.5).powi(2) + (x[2] - 0.5).powi(2);
                 let p = 1.0 + 0.5 * (-r2 / 0.01).exp();
                 particles.push(InitialParticle {
@@ -171,36 +164,19 @@ pub fn bench_lattice3d(n: usize, steps: u64) -> Result<BenchResult, String> {
 
 /// The `undex bench` command.
 pub fn command(which: &str, steps: Option<u64>, threads: &[usize], json: bool) -> i32 {
-    let threads = if threads.is_empty() {
-        vec![1, 2]
-    } else {
-        threads.to_vec()
-    };
+    let threads = if threads.is_empty() { vec![1, 2] } else { threads.to_vec() };
     type Run = Box<dyn Fn() -> Result<Vec<BenchResult>, String> + Send + Sync>;
     let runs: Vec<(&str, Run)> = vec![
-        (
-            "sod",
-            Box::new(move || Ok(vec![bench_sod(1, steps.unwrap_or(1500))?])),
-        ),
+        ("sod", Box::new(move || Ok(vec![bench_sod(1, steps.unwrap_or(1500))?]))),
         (
             "sod-scaling",
-            Box::new(move || {
-                (0..4)
-                    .map(|k| bench_sod(1 << k, steps.unwrap_or(300)))
-                    .collect::<Result<Vec<_>, _>>()
-            }),
+            Box::new(move || (0..4).map(|k| bench_sod(1 << k, steps.unwrap_or(300))).collect::<Result<Vec<_>, _>>()),
         ),
-        (
-            "lattice3d",
-            Box::new(move || Ok(vec![bench_lattice3d(46, steps.unwrap_or(20))?])),
-        ),
+        ("lattice3d", Box::new(move || Ok(vec![bench_lattice3d(46, steps.unwrap_or(20))?]))),
     ];
     let known: Vec<&str> = runs.iter().map(|(n, _)| *n).collect();
     if which != "all" && !known.contains(&which) {
-        eprintln!(
-            "error: unknown benchmark \"{which}\"; allowed: all, {}",
-            known.join(", ")
-        );
+        eprintln!("error: unknown benchmark \"{which}\"; allowed: all, {}", known.join(", "));
         return crate::cli::EXIT_BAD_INPUT;
     }
     if !json {

@@ -160,10 +160,11 @@ impl Checkpoint {
         }
         let version = u32::from_le_bytes(bytes[8..12].try_into().unwrap());
         if version != FORMAT_VERSION {
-            return Err(format!("checkpoint format {version} is not supported (this undex reads format {FORMAT_VERSION})"));
+            return Err(format!(
+                "checkpoint format {version} is not supported (this undex reads format {FORMAT_VERSION})"
+            ));
         }
-        let c: Checkpoint =
-            postcard::from_bytes(&bytes[12..]).map_err(|e| format!("corrupt checkpoint: {e}"))?;
+        let c: Checkpoint = postcard::from_bytes(&bytes[12..]).map_err(|e| format!("corrupt checkpoint: {e}"))?;
         let n = c.state.id.len();
         let s = &c.state;
         let lens = [
@@ -210,11 +211,7 @@ mod tests {
         s.step = 42;
         s.previous_dt = 3e-10;
         s.lighting_time[2] = 7e-7;
-        let rec = RunRecord {
-            gauge_time: vec![0.0, 1e-9],
-            gauge_pressure: vec![vec![1.0, 2.0]],
-            ..Default::default()
-        };
+        let rec = RunRecord { gauge_time: vec![0.0, 1e-9], gauge_pressure: vec![vec![1.0, 2.0]], ..Default::default() };
         let c = Checkpoint::new(Path::new("case.toml"), "[case]", true, &s, &rec);
         let back = Checkpoint::from_bytes(&c.to_bytes()).unwrap();
         assert_eq!(back, c);

@@ -182,7 +182,11 @@ fn report(case: &Case, outcome: &crate::run::RunOutcome) {
         RunStatus::Failed(f) => {
             eprintln!("undex: {} FAILED: {f}", case.name());
             if !s["last_good"].is_null() {
-                eprintln!("undex: last good state (t = {} s): {}", s["last_good"]["time_s"], outcome.out_dir.join(s["last_good"]["snapshot"].as_str().unwrap_or("")).display());
+                eprintln!(
+                    "undex: last good state (t = {} s): {}",
+                    s["last_good"]["time_s"],
+                    outcome.out_dir.join(s["last_good"]["snapshot"].as_str().unwrap_or("")).display()
+                );
             }
             eprintln!("undex: details in {}", outcome.out_dir.join("summary.json").display());
         }
@@ -194,25 +198,11 @@ pub fn main() -> i32 {
         Ok(c) => c,
         Err(e) => {
             let _ = e.print();
-            return if e.use_stderr() {
-                EXIT_BAD_INPUT
-            } else {
-                EXIT_OK
-            };
+            return if e.use_stderr() { EXIT_BAD_INPUT } else { EXIT_OK };
         }
     };
     match cli.command {
-        Command::Run {
-            case,
-            out,
-            set,
-            force,
-            threads,
-            checkpoint_every,
-            quiet,
-            no_figures,
-            stop_after,
-        } => {
+        Command::Run { case, out, set, force, threads, checkpoint_every, quiet, no_figures, stop_after } => {
             let case = match load_case(&case, &set) {
                 Ok(c) => c,
                 Err(e) => {
@@ -250,37 +240,21 @@ pub fn main() -> i32 {
         Command::Check { case, set } => match load_case(&case, &set) {
             Ok(c) => {
                 println!("{}: ok", case.display());
-                println!(
-                    "  case: {} ({:?}, {}D)",
-                    c.name(),
-                    c.geometry(),
-                    c.spec.case.dimension
-                );
+                println!("  case: {} ({:?}, {}D)", c.name(), c.geometry(), c.spec.case.dimension);
                 if let Some(d) = &c.spec.case.description {
                     println!("  description: {}", d.trim());
                 }
                 println!("  particles: {}", c.particles.len());
                 for (i, r) in c.spec.regions.iter().enumerate() {
-                    let name = r
-                        .name
-                        .as_deref()
-                        .map(|n| format!(" ({n})"))
-                        .unwrap_or_default();
-                    println!(
-                        "  region[{i}]{name}: {} on [{}, {}] m",
-                        r.material, r.x_min_m, r.x_max_m
-                    );
+                    let name = r.name.as_deref().map(|n| format!(" ({n})")).unwrap_or_default();
+                    println!("  region[{i}]{name}: {} on [{}, {}] m", r.material, r.x_min_m, r.x_max_m);
                 }
                 for m in &c.materials {
                     println!(
                         "  material: {} ({}{})",
                         m.name,
                         m.eos.name(),
-                        if m.explosive.is_some() {
-                            ", explosive"
-                        } else {
-                            ""
-                        }
+                        if m.explosive.is_some() { ", explosive" } else { "" }
                     );
                 }
                 println!(
@@ -296,13 +270,7 @@ pub fn main() -> i32 {
                 EXIT_BAD_INPUT
             }
         },
-        Command::Resume {
-            dir,
-            threads,
-            checkpoint_every,
-            quiet,
-            stop_after,
-        } => {
+        Command::Resume { dir, threads, checkpoint_every, quiet, stop_after } => {
             let path = dir.join("checkpoint/checkpoint.bin");
             let bytes = match std::fs::read(&path) {
                 Ok(b) => b,
@@ -348,12 +316,7 @@ pub fn main() -> i32 {
                 bar: None,
                 stop_after,
             };
-            eprintln!(
-                "undex: resuming {} from t = {:e} s (step {})",
-                case.name(),
-                ck.time(),
-                ck.step()
-            );
+            eprintln!("undex: resuming {} from t = {:e} s (step {})", case.name(), ck.time(), ck.step());
             match resume_case(&case, &opts, ck) {
                 Ok(outcome) => {
                     report(&case, &outcome);
@@ -365,43 +328,17 @@ pub fn main() -> i32 {
                 }
             }
         }
-        Command::Reproduce {
-            out,
-            quick,
-            force,
-            jobs,
-            quiet,
-        } => {
-            let dir = out.unwrap_or_else(|| {
-                PathBuf::from(if quick {
-                    "runs/reproduce-quick"
-                } else {
-                    "runs/reproduce"
-                })
-            });
+        Command::Reproduce { out, quick, force, jobs, quiet } => {
+            let dir =
+                out.unwrap_or_else(|| PathBuf::from(if quick { "runs/reproduce-quick" } else { "runs/reproduce" }));
             if let Err(e) = crate::output::prepare_output_dir(&dir, force) {
                 eprintln!("error: {e}");
                 return EXIT_BAD_INPUT;
             }
             crate::reproduce::command(&dir, quick, jobs, !quiet, Some(install_signal_handlers()))
         }
-        Command::Bench {
-            which,
-            steps,
-            threads,
-            json,
-        } => crate::bench::command(&which, steps, &threads, json),
-        Command::Reference {
-            which:
-                ReferenceCommand::Taylor {
-                    time,
-                    material,
-                    end,
-                    points,
-                    x_max,
-                    out,
-                },
-        } => {
+        Command::Bench { which, steps, threads, json } => crate::bench::command(&which, steps, &threads, json),
+        Command::Reference { which: ReferenceCommand::Taylor { time, material, end, points, x_max, out } } => {
             use undex_core::reference::taylor_wave::TaylorEnd;
             let end = match end.as_str() {
                 "rigid-wall" => TaylorEnd::RigidWall,
@@ -412,9 +349,7 @@ pub fn main() -> i32 {
                 }
             };
             let mut buf = Vec::new();
-            if let Err(e) =
-                crate::reference_cmd::taylor(&material, time, end, points, x_max, &mut buf)
-            {
+            if let Err(e) = crate::reference_cmd::taylor(&material, time, end, points, x_max, &mut buf) {
                 eprintln!("error: {e}");
                 return EXIT_BAD_INPUT;
             }

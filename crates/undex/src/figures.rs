@@ -16,33 +16,18 @@ use serde_json::Value;
 use std::path::Path;
 
 /// Draw the figures the case asks for; returns their paths relative to `dir`.
-pub fn case_figures(
-    case: &Case,
-    dir: &Path,
-    record: &RunRecord,
-    summary: &Value,
-) -> Result<Vec<String>, String> {
+pub fn case_figures(case: &Case, dir: &Path, record: &RunRecord, summary: &Value) -> Result<Vec<String>, String> {
     let _ = summary;
     std::fs::create_dir_all(dir.join("figures")).map_err(|e| format!("{}: {e}", dir.display()))?;
-    let profiles: Vec<Profile> = record
-        .profiles
-        .iter()
-        .map(|(t, p)| read_profile(&dir.join(p), *t))
-        .collect::<Result<_, _>>()?;
-    let title = case
-        .spec
-        .case
-        .title
-        .clone()
-        .unwrap_or_else(|| case.name().to_string());
+    let profiles: Vec<Profile> =
+        record.profiles.iter().map(|(t, p)| read_profile(&dir.join(p), *t)).collect::<Result<_, _>>()?;
+    let title = case.spec.case.title.clone().unwrap_or_else(|| case.name().to_string());
     let mut files = Vec::new();
     for set in &case.spec.output.figures {
         match set.as_str() {
             "profiles" => {
                 let rel = "figures/profiles.png".to_string();
-                profiles_figure(&title, &profiles)
-                    .save_png(&dir.join(&rel))
-                    .map_err(|e| e.to_string())?;
+                profiles_figure(&title, &profiles).save_png(&dir.join(&rel)).map_err(|e| e.to_string())?;
                 files.push(rel);
             }
             "exact" => {
@@ -54,9 +39,7 @@ pub fn case_figures(
             }
             "gauges" if !case.gauges.is_empty() => {
                 let rel = "figures/gauges.png".to_string();
-                gauges_figure(case, &title, record)
-                    .save_png(&dir.join(&rel))
-                    .map_err(|e| e.to_string())?;
+                gauges_figure(case, &title, record).save_png(&dir.join(&rel)).map_err(|e| e.to_string())?;
                 files.push(rel);
             }
             _ => {}
@@ -82,9 +65,7 @@ pub fn profiles_figure(title: &str, profiles: &[Profile]) -> Figure {
         let mut p = Panel::new("x [m]", y).legend(n <= 16);
         for (k, prof) in profiles.iter().enumerate() {
             let pts = prof.x.iter().zip(f(prof)).map(|(&x, &v)| (x, v)).collect();
-            p = p.with_series(
-                Series::line(time_label(prof.time), pts).color(sequential_color(k, n)),
-            );
+            p = p.with_series(Series::line(time_label(prof.time), pts).color(sequential_color(k, n)));
         }
         p
     };
@@ -92,26 +73,18 @@ pub fn profiles_figure(title: &str, profiles: &[Profile]) -> Figure {
         .with_panel(panel("pressure [Pa]", |p| &p.pressure))
         .with_panel(panel("density [kg/m³]", |p| &p.density))
         .with_panel(panel("velocity [m/s]", |p| &p.velocity))
-        .with_panel(panel("specific internal energy [J/kg]", |p| {
-            &p.specific_energy
-        }))
+        .with_panel(panel("specific internal energy [J/kg]", |p| &p.specific_energy))
         .columns(2)
 }
 
-fn exact_figure(
-    case: &Case,
-    title: &str,
-    last: Option<&Profile>,
-) -> Result<Option<Figure>, String> {
+fn exact_figure(case: &Case, title: &str, last: Option<&Profile>) -> Result<Option<Figure>, String> {
     let Some(p) = last else { return Ok(None) };
     let Some(kind) = case.spec.analysis.as_ref().map(|a| a.kind) else {
         return Ok(None);
     };
     let x_lo = p.x.iter().cloned().fold(f64::INFINITY, f64::min);
     let x_hi = p.x.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-    let xs: Vec<f64> = (0..=2000)
-        .map(|k| x_lo + (x_hi - x_lo) * k as f64 / 2000.0)
-        .collect();
+    let xs: Vec<f64> = (0..=2000).map(|k| x_lo + (x_hi - x_lo) * k as f64 / 2000.0).collect();
     let exact: Vec<[f64; 4]> = match kind {
         AnalysisKind::Sod => {
             let (ex, x0) = crate::analysis::sod::exact_solution(case)?;
@@ -122,12 +95,7 @@ fn exact_figure(
             xs.iter()
                 .map(|&x| {
                     let s = ex.sample((x - x0) / p.time);
-                    [
-                        s.pressure,
-                        s.density,
-                        s.velocity,
-                        s.pressure / ((g - 1.0) * s.density),
-                    ]
+                    [s.pressure, s.density, s.velocity, s.pressure / ((g - 1.0) * s.density)]
                 })
                 .collect()
         }
@@ -146,11 +114,7 @@ fn exact_figure(
                 .map(|&r| {
                     let s = sample(r);
                     // e = p/((γ−1)ρ) is unbounded at the Sedov centre (ρ → 0, p finite).
-                    let e = if s.density > rho_floor {
-                        s.pressure / ((g - 1.0) * s.density)
-                    } else {
-                        f64::NAN
-                    };
+                    let e = if s.density > rho_floor { s.pressure / ((g - 1.0) * s.density) } else { f64::NAN };
                     [s.pressure, s.density, s.velocity, e]
                 })
                 .collect()
@@ -166,28 +130,17 @@ fn exact_figure(
                     .color(categorical_color(0)),
             )
             .with_series(
-                Series::line(
-                    "exact",
-                    xs.iter().zip(&exact).map(|(&x, e)| (x, e[k])).collect(),
-                )
-                .color(categorical_color(1)),
+                Series::line("exact", xs.iter().zip(&exact).map(|(&x, e)| (x, e[k])).collect())
+                    .color(categorical_color(1)),
             )
     };
     Ok(Some(
-        Figure::new(
-            format!("{title}: {} against the exact solution", time_label(p.time)),
-            1400,
-            1000,
-        )
-        .with_panel(panel(0, "pressure [Pa]", &p.pressure))
-        .with_panel(panel(1, "density [kg/m³]", &p.density))
-        .with_panel(panel(2, "velocity [m/s]", &p.velocity))
-        .with_panel(panel(
-            3,
-            "specific internal energy [J/kg]",
-            &p.specific_energy,
-        ))
-        .columns(2),
+        Figure::new(format!("{title}: {} against the exact solution", time_label(p.time)), 1400, 1000)
+            .with_panel(panel(0, "pressure [Pa]", &p.pressure))
+            .with_panel(panel(1, "density [kg/m³]", &p.density))
+            .with_panel(panel(2, "velocity [m/s]", &p.velocity))
+            .with_panel(panel(3, "specific internal energy [J/kg]", &p.specific_energy))
+            .columns(2),
     ))
 }
 
@@ -195,16 +148,9 @@ fn gauges_figure(case: &Case, title: &str, record: &RunRecord) -> Figure {
     let mut panel = Panel::new("time [s]", "pressure [Pa]").legend(case.gauges.len() <= 16);
     let n = case.gauges.len();
     for (k, g) in case.gauges.iter().enumerate() {
-        let pts = record
-            .gauge_time
-            .iter()
-            .zip(&record.gauge_pressure[k])
-            .map(|(&t, &p)| (t, p))
-            .collect();
-        panel = panel.with_series(
-            Series::line(format!("{} (x = {} m)", g.name, g.position), pts)
-                .color(sequential_color(k, n)),
-        );
+        let pts = record.gauge_time.iter().zip(&record.gauge_pressure[k]).map(|(&t, &p)| (t, p)).collect();
+        panel = panel
+            .with_series(Series::line(format!("{} (x = {} m)", g.name, g.position), pts).color(sequential_color(k, n)));
     }
     Figure::new(format!("{title}: gauge pressure histories"), 1200, 700).with_panel(panel)
 }

@@ -4,9 +4,7 @@ use serde_json::{json, Value};
 
 pub fn describe() -> Value {
     let cpu = std::fs::read_to_string("/proc/cpuinfo").ok().and_then(|t| {
-        t.lines()
-            .find(|l| l.starts_with("model name"))
-            .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
+        t.lines().find(|l| l.starts_with("model name")).map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
     });
     json!({
         "cores": std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),

@@ -12,22 +12,10 @@ use undex_core::material::{Explosive, Material};
 
 /// (name, file text) of every built-in material.
 const LIBRARY: &[(&str, &str)] = &[
-    (
-        "tnt_liu2003",
-        include_str!("../../../data/materials/tnt_liu2003.toml"),
-    ),
-    (
-        "water_liu2003",
-        include_str!("../../../data/materials/water_liu2003.toml"),
-    ),
-    (
-        "ideal_gas_gamma_1.4",
-        include_str!("../../../data/materials/ideal_gas_gamma_1.4.toml"),
-    ),
-    (
-        "ideal_gas_gamma_5_3",
-        include_str!("../../../data/materials/ideal_gas_gamma_5_3.toml"),
-    ),
+    ("tnt_liu2003", include_str!("../../../data/materials/tnt_liu2003.toml")),
+    ("water_liu2003", include_str!("../../../data/materials/water_liu2003.toml")),
+    ("ideal_gas_gamma_1.4", include_str!("../../../data/materials/ideal_gas_gamma_1.4.toml")),
+    ("ideal_gas_gamma_5_3", include_str!("../../../data/materials/ideal_gas_gamma_5_3.toml")),
 ];
 
 /// Names of the built-in materials.
@@ -59,30 +47,19 @@ impl From<EosError> for MaterialError {
     /// An EOS names either one parameter or, for a check of the whole set, itself.
     fn from(e: EosError) -> Self {
         let whole_set = ["ideal_gas", "jwl", "water_polynomial"].contains(&e.parameter.as_str());
-        let field = if whole_set {
-            "parameters".to_string()
-        } else {
-            format!("parameters.{}", e.parameter)
-        };
-        MaterialError {
-            field,
-            message: e.message,
-        }
+        let field = if whole_set { "parameters".to_string() } else { format!("parameters.{}", e.parameter) };
+        MaterialError { field, message: e.message }
     }
 }
 
 fn take(params: &BTreeMap<String, f64>, key: &str) -> Result<f64, MaterialError> {
-    params.get(key).copied().ok_or_else(|| MaterialError {
-        field: format!("parameters.{key}"),
-        message: "is required".to_string(),
-    })
+    params
+        .get(key)
+        .copied()
+        .ok_or_else(|| MaterialError { field: format!("parameters.{key}"), message: "is required".to_string() })
 }
 
-fn check_keys(
-    params: &BTreeMap<String, f64>,
-    allowed: &[&str],
-    required: &[&str],
-) -> Result<(), MaterialError> {
+fn check_keys(params: &BTreeMap<String, f64>, allowed: &[&str], required: &[&str]) -> Result<(), MaterialError> {
     for k in params.keys() {
         if !allowed.contains(&k.as_str()) {
             return Err(MaterialError {
@@ -114,14 +91,7 @@ pub fn build_material(name: &str, spec: &MaterialSpec) -> Result<Material, Mater
             Eos::IdealGas(IdealGas::new(take(p, "gamma")?)?)
         }
         EosKind::Jwl => {
-            let keys = [
-                "a_pa",
-                "b_pa",
-                "r1",
-                "r2",
-                "omega",
-                "reference_density_kg_m3",
-            ];
+            let keys = ["a_pa", "b_pa", "r1", "r2", "omega", "reference_density_kg_m3"];
             check_keys(p, &keys, &keys)?;
             Eos::Jwl(Jwl::new(
                 take(p, "a_pa")?,
@@ -133,14 +103,7 @@ pub fn build_material(name: &str, spec: &MaterialSpec) -> Result<Material, Mater
             )?)
         }
         EosKind::WaterPolynomial => {
-            let required = [
-                "a1_pa",
-                "a2_pa",
-                "a3_pa",
-                "b0",
-                "b1",
-                "reference_density_kg_m3",
-            ];
+            let required = ["a1_pa", "a2_pa", "a3_pa", "b0", "b1", "reference_density_kg_m3"];
             let mut allowed = required.to_vec();
             allowed.push("pressure_floor_pa");
             check_keys(p, &allowed, &required)?;
@@ -169,19 +132,13 @@ pub fn build_material(name: &str, spec: &MaterialSpec) -> Result<Material, Mater
             if !(ex.detonation_velocity_m_s.is_finite() && ex.detonation_velocity_m_s > 0.0) {
                 return Err(MaterialError {
                     field: "explosive.detonation_velocity_m_s".to_string(),
-                    message: format!(
-                        "must be a positive finite speed, got {}",
-                        ex.detonation_velocity_m_s
-                    ),
+                    message: format!("must be a positive finite speed, got {}", ex.detonation_velocity_m_s),
                 });
             }
             if !(ex.specific_energy_j_kg.is_finite() && ex.specific_energy_j_kg > 0.0) {
                 return Err(MaterialError {
                     field: "explosive.specific_energy_j_kg".to_string(),
-                    message: format!(
-                        "must be positive and finite, got {}",
-                        ex.specific_energy_j_kg
-                    ),
+                    message: format!("must be positive and finite, got {}", ex.specific_energy_j_kg),
                 });
             }
             let cj = undex_core::detonation::chapman_jouguet(jwl, ex.specific_energy_j_kg);
@@ -193,11 +150,7 @@ pub fn build_material(name: &str, spec: &MaterialSpec) -> Result<Material, Mater
             })
         }
     };
-    Ok(Material {
-        name: name.to_string(),
-        eos,
-        explosive,
-    })
+    Ok(Material { name: name.to_string(), eos, explosive })
 }
 
 /// Reference density of a material, if its EOS has one.
@@ -219,11 +172,7 @@ mod tests {
     fn every_library_material_builds() {
         for name in library_names() {
             let spec = library_material(name).unwrap().unwrap();
-            assert_eq!(
-                spec.name.as_deref(),
-                Some(name),
-                "the file's name matches its registry name"
-            );
+            assert_eq!(spec.name.as_deref(), Some(name), "the file's name matches its registry name");
             build_material(name, &spec).unwrap_or_else(|e| panic!("{name}: {e:?}"));
         }
     }
@@ -231,11 +180,7 @@ mod tests {
     /// Reference: seed paper, JWL at ρ/ρ0 = 1, E = E0 gives 8.3759e9 Pa.
     #[test]
     fn library_tnt_is_the_seed_set() {
-        let m = build_material(
-            "tnt_liu2003",
-            &library_material("tnt_liu2003").unwrap().unwrap(),
-        )
-        .unwrap();
+        let m = build_material("tnt_liu2003", &library_material("tnt_liu2003").unwrap().unwrap()).unwrap();
         let ex = m.explosive.unwrap();
         let p = m.eos.pressure(ex.density, ex.specific_energy);
         assert!((p - 8.3759e9).abs() / 8.3759e9 < 1e-4);

@@ -62,20 +62,11 @@ pub struct Series {
 impl Series {
     /// A solid, labelled line (shown in the legend); colour `categorical_color(0)`, width 2.
     pub fn line(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
-        Series {
-            label: Some(label.into()),
-            ..Series::new(points)
-        }
+        Series { label: Some(label.into()), ..Series::new(points) }
     }
     /// A solid line without a label (never shown in the legend).
     pub fn new(points: Vec<(f64, f64)>) -> Self {
-        Series {
-            label: None,
-            points,
-            style: LineStyle::Solid,
-            color: categorical_color(0),
-            width: 2,
-        }
+        Series { label: None, points, style: LineStyle::Solid, color: categorical_color(0), width: 2 }
     }
     pub fn style(mut self, style: LineStyle) -> Self {
         self.style = style;
@@ -117,11 +108,7 @@ pub struct Panel {
 
 impl Panel {
     pub fn new(x_label: impl Into<String>, y_label: impl Into<String>) -> Self {
-        Panel {
-            x_label: x_label.into(),
-            y_label: y_label.into(),
-            ..Panel::default()
-        }
+        Panel { x_label: x_label.into(), y_label: y_label.into(), ..Panel::default() }
     }
     pub fn title(mut self, t: impl Into<String>) -> Self {
         self.title = Some(t.into());
@@ -169,13 +156,7 @@ pub struct Figure {
 
 impl Figure {
     pub fn new(title: impl Into<String>, width: u32, height: u32) -> Self {
-        Figure {
-            title: title.into(),
-            width,
-            height,
-            panels: Vec::new(),
-            columns: 0,
-        }
+        Figure { title: title.into(), width, height, panels: Vec::new(), columns: 0 }
     }
     pub fn with_panel(mut self, p: Panel) -> Self {
         self.panels.push(p);
@@ -196,20 +177,15 @@ impl Figure {
                 PlotError::Render { path, reason }
             }
         })?;
-        write_png(path, self.width, self.height, &img).map_err(|reason| PlotError::Write {
-            path: path.to_path_buf(),
-            reason,
-        })
+        write_png(path, self.width, self.height, &img)
+            .map_err(|reason| PlotError::Write { path: path.to_path_buf(), reason })
     }
 
     /// Renders to an RGB buffer of `width * height * 3` bytes. Err((is_invalid_input, message)).
     fn render(&self) -> Result<Vec<u8>, (bool, String)> {
         let bad = |m: String| (true, m);
         if self.width < 100 || self.height < 100 || self.width > 16000 || self.height > 16000 {
-            return Err(bad(format!(
-                "size {}x{} outside 100..=16000 pixels",
-                self.width, self.height
-            )));
+            return Err(bad(format!("size {}x{} outside 100..=16000 pixels", self.width, self.height)));
         }
         let n = self.panels.len();
         if n == 0 {
@@ -235,18 +211,10 @@ impl Figure {
                 root.clone()
             } else {
                 let font = (FONT, 21.0 * u, FontStyle::Bold).into_font();
-                root.margin(8.0 * u, 0, 0, 0)
-                    .titled(&self.title, font)
-                    .map_err(|e| re(e.to_string()))?
+                root.margin(8.0 * u, 0, 0, 0).titled(&self.title, font).map_err(|e| re(e.to_string()))?
             };
-            for (i, (p, cell)) in self
-                .panels
-                .iter()
-                .zip(area.split_evenly((rows, cols)))
-                .enumerate()
-            {
-                draw_panel(&cell, p, u)
-                    .map_err(|(inv, m)| (inv, format!("panel {}: {m}", i + 1)))?;
+            for (i, (p, cell)) in self.panels.iter().zip(area.split_evenly((rows, cols))).enumerate() {
+                draw_panel(&cell, p, u).map_err(|(inv, m)| (inv, format!("panel {}: {m}", i + 1)))?;
             }
             root.present().map_err(|e| re(e.to_string()))?;
         }
@@ -297,11 +265,7 @@ const VIRIDIS: [(u8, u8, u8); 9] = [
 /// Colour `k` of `n` along viridis (dark purple -> green), perceptually ordered for time levels.
 /// The palest yellow end is left out so every colour stays visible on white.
 pub fn sequential_color(k: usize, n: usize) -> Rgb {
-    let t = if n <= 1 {
-        0.0
-    } else {
-        k.min(n - 1) as f64 / (n - 1) as f64
-    } * 0.9;
+    let t = if n <= 1 { 0.0 } else { k.min(n - 1) as f64 / (n - 1) as f64 } * 0.9;
     let x = t * (VIRIDIS.len() - 1) as f64;
     let i = (x.floor() as usize).min(VIRIDIS.len() - 2);
     let f = x - i as f64;
@@ -312,10 +276,8 @@ pub fn sequential_color(k: usize, n: usize) -> Rgb {
 
 /// Distinct colours for a few series (matplotlib "tab10"); cycles after 10.
 pub fn categorical_color(k: usize) -> Rgb {
-    const C: [u32; 10] = [
-        0x1f77b4, 0xff7f0e, 0x2ca02c, 0xd62728, 0x9467bd, 0x8c564b, 0xe377c2, 0x7f7f7f, 0xbcbd22,
-        0x17becf,
-    ];
+    const C: [u32; 10] =
+        [0x1f77b4, 0xff7f0e, 0x2ca02c, 0xd62728, 0x9467bd, 0x8c564b, 0xe377c2, 0x7f7f7f, 0xbcbd22, 0x17becf];
     let c = C[k % C.len()];
     Rgb((c >> 16) as u8, (c >> 8) as u8, c as u8)
 }
@@ -324,8 +286,7 @@ fn register_fonts() -> Result<(), String> {
     static DONE: std::sync::OnceLock<Result<(), String>> = std::sync::OnceLock::new();
     DONE.get_or_init(|| {
         let err = |_| "embedded DejaVu Sans font could not be parsed".to_string();
-        plotters::style::register_font(FONT, FontStyle::Normal, dejavu::sans::regular())
-            .map_err(err)?;
+        plotters::style::register_font(FONT, FontStyle::Normal, dejavu::sans::regular()).map_err(err)?;
         plotters::style::register_font(FONT, FontStyle::Bold, dejavu::sans::bold()).map_err(err)
     })
     .clone()
@@ -358,11 +319,7 @@ impl Axis {
                 if !(a.is_finite() && b.is_finite() && a < b) || (log && a <= 0.0) {
                     return Err(format!(
                         "{name}_range ({a}, {b}) must be finite with min < max{}",
-                        if log {
-                            " and min > 0 for a log axis"
-                        } else {
-                            ""
-                        }
+                        if log { " and min > 0 for a log axis" } else { "" }
                     ));
                 }
                 if log {
@@ -372,11 +329,8 @@ impl Axis {
                 }
             }
             None => {
-                let (mut a, mut b) = data
-                    .iter()
-                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-                        (a.min(v), b.max(v))
-                    });
+                let (mut a, mut b) =
+                    data.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
                 if a > b {
                     (a, b) = if log { (1.0, 10.0) } else { (0.0, 1.0) }
                 }
@@ -394,21 +348,11 @@ impl Axis {
             }
         };
         if !(lo.is_finite() && hi.is_finite() && (hi - lo).is_finite() && hi > lo) {
-            return Err(format!(
-                "{name} axis: data range {lo:e}..{hi:e} cannot be shown"
-            ));
+            return Err(format!("{name} axis: data range {lo:e}..{hi:e} cannot be shown"));
         }
         let maxabs = lo.abs().max(hi.abs());
-        let mut ax = Axis {
-            lo,
-            hi,
-            log,
-            major: vec![],
-            minor: vec![],
-            step: 1.0,
-            sci: !(1e-3..1e5).contains(&maxabs),
-            dec: 0,
-        };
+        let mut ax =
+            Axis { lo, hi, log, major: vec![], minor: vec![], step: 1.0, sci: !(1e-3..1e5).contains(&maxabs), dec: 0 };
         let max_ticks = max_ticks.max(2);
         if log {
             let (k0, k1) = ((lo - 1e-9).ceil() as i64, (hi + 1e-9).floor() as i64);
@@ -423,11 +367,7 @@ impl Axis {
                     }
                 }
                 if every == 1 {
-                    ax.minor.extend(
-                        (2..10)
-                            .map(|m| k as f64 + (m as f64).log10())
-                            .filter(|v| *v >= lo && *v <= hi),
-                    );
+                    ax.minor.extend((2..10).map(|m| k as f64 + (m as f64).log10()).filter(|v| *v >= lo && *v <= hi));
                 }
             }
             if ax.major.len() < 2 {
@@ -447,14 +387,8 @@ impl Axis {
         } else {
             let raw = (hi - lo) / max_ticks as f64;
             let e = 10f64.powf(raw.log10().floor());
-            ax.step = e * [1.0, 2.0, 5.0, 10.0]
-                .into_iter()
-                .find(|m| m * e >= raw * (1.0 - 1e-9))
-                .unwrap_or(10.0);
-            let (k0, k1) = (
-                (lo / ax.step - 1e-9).ceil() as i64,
-                (hi / ax.step + 1e-9).floor() as i64,
-            );
+            ax.step = e * [1.0, 2.0, 5.0, 10.0].into_iter().find(|m| m * e >= raw * (1.0 - 1e-9)).unwrap_or(10.0);
+            let (k0, k1) = ((lo / ax.step - 1e-9).ceil() as i64, (hi / ax.step + 1e-9).floor() as i64);
             ax.major = (k0..=k1).take(100).map(|k| k as f64 * ax.step).collect();
             // One number of decimals for all labels of the axis (e.g. 1.0e10, 1.5e10, 2.0e10).
             let sd = (ax.step.log10() + 1e-9).floor() as i32;
@@ -464,15 +398,8 @@ impl Axis {
                     .filter(|v| v.abs() > ax.step * 1e-6)
                     .map(|v| {
                         let e = (v.abs().log10() + 1e-9).floor() as i32;
-                        let m = format!(
-                            "{:.*}",
-                            (e - sd).clamp(0, 8) as usize,
-                            v.abs() / 10f64.powi(e)
-                        );
-                        m.trim_end_matches('0')
-                            .split('.')
-                            .nth(1)
-                            .map_or(0, str::len)
+                        let m = format!("{:.*}", (e - sd).clamp(0, 8) as usize, v.abs() / 10f64.powi(e));
+                        m.trim_end_matches('0').split('.').nth(1).map_or(0, str::len)
                     })
                     .max()
                     .unwrap_or(0)
@@ -494,15 +421,9 @@ impl Axis {
             let k = v.floor() + if v - v.floor() > 1.0 - 1e-6 { 1.0 } else { 0.0 };
             let m = 10f64.powf(v - k).round();
             const SUP: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
-            let sup: String = format!("{}", k as i64)
-                .chars()
-                .map(|c| c.to_digit(10).map_or('⁻', |d| SUP[d as usize]))
-                .collect();
-            return if m <= 1.0 {
-                format!("10{sup}")
-            } else {
-                format!("{m}×10{sup}")
-            };
+            let sup: String =
+                format!("{}", k as i64).chars().map(|c| c.to_digit(10).map_or('⁻', |d| SUP[d as usize])).collect();
+            return if m <= 1.0 { format!("10{sup}") } else { format!("{m}×10{sup}") };
         }
         if v.abs() < self.step * 1e-6 {
             return "0".into();
@@ -551,9 +472,7 @@ fn draw_panel(area: &Area<'_>, p: &Panel, u: f64) -> Result<(), (bool, String)> 
         Axis::new("x", p.x_scale, p.x_range, &[], 2).map_err(|e| (true, e))?,
         Axis::new("y", p.y_scale, p.y_range, &[], 2).map_err(|e| (true, e))?,
     );
-    let inside = |a: &Axis, r: Option<(f64, f64)>, v: f64| {
-        r.is_none() || (v >= a.lo - 1e-9 && v <= a.hi + 1e-9)
-    };
+    let inside = |a: &Axis, r: Option<(f64, f64)>, v: f64| r.is_none() || (v >= a.lo - 1e-9 && v <= a.hi + 1e-9);
     let (mut dx, mut dy) = (vec![], vec![]);
     for s in &p.series {
         for &(x, y) in &s.points {
@@ -568,49 +487,28 @@ fn draw_panel(area: &Area<'_>, p: &Panel, u: f64) -> Result<(), (bool, String)> 
         }
     }
     let tick_font = (FONT, tick_px).into_font();
-    let text_w =
-        |f: &plotters::style::FontDesc, s: &str| f.box_size(s).map(|b| b.0).unwrap_or(0) as f64;
+    let text_w = |f: &plotters::style::FontDesc, s: &str| f.box_size(s).map(|b| b.0).unwrap_or(0) as f64;
     // Fewer x ticks until neighbouring labels keep a gap of at least two characters.
     let x_len = pw as f64 * 0.8;
     let mut n = (x_len / (tick_px * 5.5)) as usize;
     let xa = loop {
         let a = Axis::new("x", p.x_scale, p.x_range, &dx, n).map_err(|e| (true, e))?;
-        let widest = a
-            .major
-            .iter()
-            .map(|&v| text_w(&tick_font, &a.label(v)))
-            .fold(0.0, f64::max);
-        let gap = a
-            .major
-            .windows(2)
-            .map(|w| w[1] - w[0])
-            .fold(f64::INFINITY, f64::min)
-            / (a.hi - a.lo)
-            * x_len;
+        let widest = a.major.iter().map(|&v| text_w(&tick_font, &a.label(v))).fold(0.0, f64::max);
+        let gap = a.major.windows(2).map(|w| w[1] - w[0]).fold(f64::INFINITY, f64::min) / (a.hi - a.lo) * x_len;
         if n <= 2 || widest + 1.2 * tick_px < gap {
             break a;
         }
         n -= 1;
     };
-    let ya = Axis::new(
-        "y",
-        p.y_scale,
-        p.y_range,
-        &dy,
-        (ph as f64 * 0.75 / (tick_px * 3.2)) as usize,
-    )
-    .map_err(|e| (true, e))?;
+    let ya = Axis::new("y", p.y_scale, p.y_range, &dy, (ph as f64 * 0.75 / (tick_px * 3.2)) as usize)
+        .map_err(|e| (true, e))?;
     // Room on the right for half of a tick label that sits at the right end of the x axis.
     let right = xa
         .major
         .last()
         .filter(|&&v| v > xa.hi - 0.05 * (xa.hi - xa.lo))
         .map_or(0.0, |&v| text_w(&tick_font, &xa.label(v)) / 2.0);
-    let y_tick_w = ya
-        .major
-        .iter()
-        .map(|&v| text_w(&tick_font, &ya.label(v)))
-        .fold(0.0, f64::max);
+    let y_tick_w = ya.major.iter().map(|&v| text_w(&tick_font, &ya.label(v))).fold(0.0, f64::max);
     let y_area = y_tick_w + 10.0 * u + 7.0 * u + desc_px * 1.1;
     let x_area = 10.0 * u + tick_px * 1.0 + 6.0 * u + desc_px * 1.2;
 
@@ -624,9 +522,7 @@ fn draw_panel(area: &Area<'_>, p: &Panel, u: f64) -> Result<(), (bool, String)> 
     if let Some(t) = p.title.as_deref().filter(|t| !t.is_empty()) {
         b.caption(t, (FONT, 17.0 * u, FontStyle::Bold).into_font());
     }
-    let mut chart = b
-        .build_cartesian_2d(xa.clone(), ya.clone())
-        .map_err(|e| re(&e))?;
+    let mut chart = b.build_cartesian_2d(xa.clone(), ya.clone()).map_err(|e| re(&e))?;
     chart
         .configure_mesh()
         .disable_mesh() // grid, axes and ticks are drawn below, pixel-aligned
@@ -660,8 +556,7 @@ fn draw_panel(area: &Area<'_>, p: &Panel, u: f64) -> Result<(), (bool, String)> 
     let snap = |v: i32| v.div_euclid(ss) * ss;
     let block = |x: (i32, i32), y: (i32, i32), c: RGBColor| {
         let corners = [(x.0 - ox, y.0 - oy), (x.1 - ox, y.1 - oy)];
-        area.draw(&Rectangle::new(corners, c.filled()))
-            .map_err(|e| re(&e))
+        area.draw(&Rectangle::new(corners, c.filled())).map_err(|e| re(&e))
     };
     let gx = |v: f64| snap(xr.start + to_px((v, ya.lo)).0 as i32);
     let gy = |v: f64| snap(yr.start + to_px((xa.lo, v)).1 as i32);
@@ -687,15 +582,9 @@ fn draw_panel(area: &Area<'_>, p: &Panel, u: f64) -> Result<(), (bool, String)> 
             .collect();
         legend_pts.extend(pts.iter().step_by(pts.len() / 500 + 1));
         let lines: Vec<Vec<(f64, f64)>> = if s.style == LineStyle::Markers {
-            pts.iter()
-                .filter(|q| in_box(**q, clip))
-                .map(|&q| vec![to_px(q)])
-                .collect()
+            pts.iter().filter(|q| in_box(**q, clip)).map(|&q| vec![to_px(q)]).collect()
         } else {
-            clip_polylines(&pts, clip)
-                .into_iter()
-                .map(|l| l.into_iter().map(to_px).collect())
-                .collect()
+            clip_polylines(&pts, clip).into_iter().map(|l| l.into_iter().map(to_px).collect()).collect()
         };
         let pen = Pen::new(s);
         pen.draw(&mut mask, &plot, &lines).map_err(|e| re(&e))?;
@@ -704,12 +593,7 @@ fn draw_panel(area: &Area<'_>, p: &Panel, u: f64) -> Result<(), (bool, String)> 
         }
     }
     // Frame just outside the plotting area, outward ticks (shorter ones at log minor ticks).
-    let (l, r, t, b) = (
-        snap(xr.start - 1),
-        snap(xr.end),
-        snap(yr.start - 1),
-        snap(yr.end),
-    );
+    let (l, r, t, b) = (snap(xr.start - 1), snap(xr.end), snap(yr.start - 1), snap(yr.end));
     let k = RGBColor(0, 0, 0);
     block((l, r + ss), (t, t + ss), k)?;
     block((l, r + ss), (b, b + ss), k)?;
@@ -717,11 +601,7 @@ fn draw_panel(area: &Area<'_>, p: &Panel, u: f64) -> Result<(), (bool, String)> 
     block((r, r + ss), (t, b + ss), k)?;
     let tick = snap((5.0 * u) as i32);
     let ticks = |a: &Axis| -> Vec<(f64, i32)> {
-        let minor = a
-            .minor
-            .iter()
-            .filter(|_| a.log)
-            .map(|&v| (v, snap(tick * 3 / 5)));
+        let minor = a.minor.iter().filter(|_| a.log).map(|&v| (v, snap(tick * 3 / 5)));
         a.major.iter().map(|&v| (v, tick)).chain(minor).collect()
     };
     for (v, len) in ticks(&xa) {
@@ -734,18 +614,10 @@ fn draw_panel(area: &Area<'_>, p: &Panel, u: f64) -> Result<(), (bool, String)> 
     if !labelled.is_empty() {
         let font = (FONT, 14.0 * u).into_font();
         let (pad, line_h) = ((8.0 * u) as i32, (14.0 * u * 1.35) as i32);
-        let lw = labelled
-            .iter()
-            .map(|l| text_w(&font, l.0))
-            .fold(0.0, f64::max) as i32
-            + sample as i32
-            + 3 * pad;
+        let lw = labelled.iter().map(|l| text_w(&font, l.0)).fold(0.0, f64::max) as i32 + sample as i32 + 3 * pad;
         let lh = labelled.len() as i32 * line_h + 2 * pad;
         let inset = (10.0 * u) as i32;
-        let (fx, fy) = (
-            (lw + inset) as f64 / aw as f64,
-            (lh + inset) as f64 / ah as f64,
-        );
+        let (fx, fy) = ((lw + inset) as f64 / aw as f64, (lh + inset) as f64 / ah as f64);
         // Pick the corner whose legend-sized box covers the fewest data points (ties: upper right).
         let count = |right: bool, top: bool| {
             legend_pts
@@ -766,8 +638,7 @@ fn draw_panel(area: &Area<'_>, p: &Panel, u: f64) -> Result<(), (bool, String)> 
         let x0 = if right { aw as i32 - inset - lw } else { inset };
         let y0 = if top { inset } else { ah as i32 - inset - lh };
         let rect = [(x0, y0), (x0 + lw, y0 + lh)];
-        plot.draw(&Rectangle::new(rect, WHITE.mix(0.9).filled()))
-            .map_err(|e| re(&e))?;
+        plot.draw(&Rectangle::new(rect, WHITE.mix(0.9).filled())).map_err(|e| re(&e))?;
         let (gl, gt) = (snap(xr.start + x0), snap(yr.start + y0));
         let (gr, gb) = (snap(xr.start + x0 + lw), snap(yr.start + y0 + lh));
         let grey = RGBColor(150, 150, 150);
@@ -786,21 +657,15 @@ fn draw_panel(area: &Area<'_>, p: &Panel, u: f64) -> Result<(), (bool, String)> 
                     // A dashed sample ends on a whole dash.
                     let period = g.on + g.off;
                     let len = match g.style {
-                        LineStyle::Dashed => {
-                            g.on + ((sample - g.on) / period).floor().max(0.0) * period
-                        }
+                        LineStyle::Dashed => g.on + ((sample - g.on) / period).floor().max(0.0) * period,
                         _ => sample,
                     };
                     vec![(sx, sy), (sx + len, sy)]
                 }
             };
             g.draw(&mut mask, &plot, &[line]).map_err(|e| re(&e))?;
-            plot.draw(&Text::new(
-                label.to_string(),
-                (x0 + 2 * pad + sample as i32, cy),
-                text_style.clone(),
-            ))
-            .map_err(|e| re(&e))?;
+            plot.draw(&Text::new(label.to_string(), (x0 + 2 * pad + sample as i32, cy), text_style.clone()))
+                .map_err(|e| re(&e))?;
         }
     }
     Ok(())
@@ -828,26 +693,13 @@ impl Pen {
             LineStyle::Dotted => ((0.9 * w).max(ss), 0.0, 2.0 * w + 3.0 * ss),
             LineStyle::Markers => (w + 1.5 * ss, 0.0, 0.0),
         };
-        Pen {
-            style: s.style,
-            color: RGBColor(s.color.0, s.color.1, s.color.2),
-            r,
-            on,
-            off,
-        }
+        Pen { style: s.style, color: RGBColor(s.color.0, s.color.1, s.color.2), r, on, off }
     }
 
     /// Stroke pixel-space polylines (single points for markers) onto `area`.
-    fn draw(
-        &self,
-        mask: &mut Mask,
-        area: &Area<'_>,
-        lines: &[Vec<(f64, f64)>],
-    ) -> Result<(), String> {
+    fn draw(&self, mask: &mut Mask, area: &Area<'_>, lines: &[Vec<(f64, f64)>]) -> Result<(), String> {
         match self.style {
-            LineStyle::Dashed | LineStyle::Dotted => {
-                mask.stroke(&dashes(lines, self.on, self.off), self.r)
-            }
+            LineStyle::Dashed | LineStyle::Dotted => mask.stroke(&dashes(lines, self.on, self.off), self.r),
             _ => mask.stroke(lines, self.r),
         }
         mask.flush(area, self.color)
@@ -864,31 +716,19 @@ struct Mask {
 
 impl Mask {
     fn new(w: usize, h: usize) -> Mask {
-        Mask {
-            w,
-            h,
-            cov: vec![0.0; w * h],
-            touched: vec![],
-        }
+        Mask { w, h, cov: vec![0.0; w * h], touched: vec![] }
     }
 
     /// Thick polylines with round joins and caps, anti-aliased: coverage = r + 1/2 - distance.
     fn stroke(&mut self, lines: &[Vec<(f64, f64)>], r: f64) {
         for l in lines {
-            let segs = l
-                .windows(2)
-                .map(|s| (s[0], s[1]))
-                .chain((l.len() == 1).then(|| (l[0], l[0])));
+            let segs = l.windows(2).map(|s| (s[0], s[1])).chain((l.len() == 1).then(|| (l[0], l[0])));
             for (a, b) in segs {
                 // Long segments are cut into short pieces so the scanned boxes stay small.
                 let n = ((b.0 - a.0).hypot(b.1 - a.1) / 16.0).ceil().max(1.0) as usize;
                 for k in 0..n {
                     let lerp = |t: f64| (a.0 + (b.0 - a.0) * t, a.1 + (b.1 - a.1) * t);
-                    self.capsule(
-                        lerp(k as f64 / n as f64),
-                        lerp((k + 1) as f64 / n as f64),
-                        r,
-                    );
+                    self.capsule(lerp(k as f64 / n as f64), lerp((k + 1) as f64 / n as f64), r);
                 }
             }
         }
@@ -905,11 +745,7 @@ impl Mask {
         for y in y0..y1 {
             for x in x0..x1 {
                 let (px, py) = (x as f64 + 0.5 - a.0, y as f64 + 0.5 - a.1);
-                let t = if len2 > 0.0 {
-                    ((px * dx + py * dy) / len2).clamp(0.0, 1.0)
-                } else {
-                    0.0
-                };
+                let t = if len2 > 0.0 { ((px * dx + py * dy) / len2).clamp(0.0, 1.0) } else { 0.0 };
                 let c = (r + 0.5 - (px - t * dx).hypot(py - t * dy)).min(1.0) as f32;
                 let i = y * self.w + x;
                 if c > 0.0 && c > self.cov[i] {
@@ -926,11 +762,8 @@ impl Mask {
     fn flush(&mut self, area: &Area<'_>, color: RGBColor) -> Result<(), String> {
         for i in std::mem::take(&mut self.touched) {
             let (i, c) = (i as usize, std::mem::take(&mut self.cov[i as usize]));
-            area.draw_pixel(
-                ((i % self.w) as i32, (i / self.w) as i32),
-                &color.mix(c as f64),
-            )
-            .map_err(|e| e.to_string())?;
+            area.draw_pixel(((i % self.w) as i32, (i / self.w) as i32), &color.mix(c as f64))
+                .map_err(|e| e.to_string())?;
         }
         Ok(())
     }
@@ -951,11 +784,7 @@ fn dashes(lines: &[Vec<(f64, f64)>], on: f64, off: f64) -> Vec<Vec<(f64, f64)>> 
                 let step = (len - pos).min(d - t);
                 t += step;
                 pos += step;
-                let q = if d > 0.0 {
-                    (x0 + (x1 - x0) * t / d, y0 + (y1 - y0) * t / d)
-                } else {
-                    (x1, y1)
-                };
+                let q = if d > 0.0 { (x0 + (x1 - x0) * t / d, y0 + (y1 - y0) * t / d) } else { (x1, y1) };
                 if drawing {
                     cur.push(q)
                 }
@@ -1005,12 +834,7 @@ fn clip_polylines(pts: &[(f64, f64)], b: [f64; 4]) -> Vec<Vec<(f64, f64)>> {
         let (ddx, ddy) = (x1 - x0, y1 - y0);
         let (mut t0, mut t1) = (0.0f64, 1.0f64);
         let mut ok = true;
-        for (pp, q) in [
-            (-ddx, x0 - b[0]),
-            (ddx, b[1] - x0),
-            (-ddy, y0 - b[2]),
-            (ddy, b[3] - y0),
-        ] {
+        for (pp, q) in [(-ddx, x0 - b[0]), (ddx, b[1] - x0), (-ddy, y0 - b[2]), (ddy, b[3] - y0)] {
             if pp == 0.0 {
                 if q < 0.0 {
                     ok = false;
@@ -1049,9 +873,7 @@ fn downsample(buf: &[u8], w: usize, h: usize) -> Vec<u8> {
     let mut out = vec![0u8; ow * oh * 3];
     for (i, o) in out.iter_mut().enumerate() {
         let (x, y, c) = ((i / 3) % ow, i / 3 / ow, i % 3);
-        let sum: u32 = (0..s * s)
-            .map(|k| buf[((y * s + k / s) * w + x * s + k % s) * 3 + c] as u32)
-            .sum();
+        let sum: u32 = (0..s * s).map(|k| buf[((y * s + k / s) * w + x * s + k % s) * 3 + c] as u32).sum();
         *o = ((sum + (s * s / 2) as u32) / (s * s) as u32) as u8;
     }
     out
@@ -1082,55 +904,31 @@ mod tests {
         let mut buf = vec![0; r.output_buffer_size().unwrap()];
         let info = r.next_frame(&mut buf).unwrap();
         assert_eq!(info.color_type, png::ColorType::Rgb);
-        (
-            info.width,
-            info.height,
-            buf[..info.buffer_size()]
-                .chunks(3)
-                .map(|c| [c[0], c[1], c[2]])
-                .collect(),
-        )
+        (info.width, info.height, buf[..info.buffer_size()].chunks(3).map(|c| [c[0], c[1], c[2]]).collect())
     }
 
     fn two_panel_figure(title: &str) -> Figure {
         let xs: Vec<f64> = (0..300).map(|i| i as f64 / 299.0).collect();
         let lin = Panel::new("x [m]", "pressure [Pa]")
             .title("linear")
-            .with_series(Series::line(
-                "p",
-                xs.iter().map(|&x| (x, 2.1e10 * (1.0 - x))).collect(),
-            ))
-            .with_series(
-                Series::new(xs.iter().map(|&x| (x, 1e10 * x * x)).collect())
-                    .color(sequential_color(3, 4)),
-            );
-        let r: Vec<f64> = (0..200)
-            .map(|i| 10f64.powf(-1.0 + 3.0 * i as f64 / 199.0))
-            .collect();
+            .with_series(Series::line("p", xs.iter().map(|&x| (x, 2.1e10 * (1.0 - x))).collect()))
+            .with_series(Series::new(xs.iter().map(|&x| (x, 1e10 * x * x)).collect()).color(sequential_color(3, 4)));
+        let r: Vec<f64> = (0..200).map(|i| 10f64.powf(-1.0 + 3.0 * i as f64 / 199.0)).collect();
         let log = Panel::new("R [m]", "peak pressure [Pa]")
             .log_log()
             .legend(true)
             .with_series(
-                Series::line("dashed", r.iter().map(|&x| (x, 5e7 / x)).collect())
-                    .dashed()
-                    .color(categorical_color(1)),
+                Series::line("dashed", r.iter().map(|&x| (x, 5e7 / x)).collect()).dashed().color(categorical_color(1)),
             )
             .with_series(
-                Series::line("dotted", r.iter().map(|&x| (x, 1e7 / x)).collect())
-                    .dotted()
-                    .color(categorical_color(2)),
+                Series::line("dotted", r.iter().map(|&x| (x, 1e7 / x)).collect()).dotted().color(categorical_color(2)),
             )
             .with_series(
-                Series::line(
-                    "points",
-                    r.iter().step_by(25).map(|&x| (x, 2e7 / x)).collect(),
-                )
-                .markers()
-                .color(categorical_color(3)),
+                Series::line("points", r.iter().step_by(25).map(|&x| (x, 2e7 / x)).collect())
+                    .markers()
+                    .color(categorical_color(3)),
             );
-        Figure::new(title, 1000, 450)
-            .with_panel(lin)
-            .with_panel(log)
+        Figure::new(title, 1000, 450).with_panel(lin).with_panel(log)
     }
 
     fn dark(p: &[u8; 3]) -> bool {
@@ -1145,31 +943,16 @@ mod tests {
         assert_eq!((w, h), (1000, 450));
         let distinct: std::collections::HashSet<[u8; 3]> = px.iter().copied().collect();
         assert!(distinct.len() > 50, "only {} colours", distinct.len());
-        assert!(
-            px.iter().filter(|p| **p == [255, 255, 255]).count() > px.len() / 2,
-            "background is not white"
-        );
+        assert!(px.iter().filter(|p| **p == [255, 255, 255]).count() > px.len() / 2, "background is not white");
         // Series colours are present (exact colour of line interiors).
-        for c in [
-            categorical_color(0),
-            categorical_color(1),
-            categorical_color(2),
-            categorical_color(3),
-        ] {
+        for c in [categorical_color(0), categorical_color(1), categorical_color(2), categorical_color(3)] {
             assert!(px.contains(&[c.0, c.1, c.2]), "colour {c:?} missing");
         }
         // Title text: dark pixels spread over many rows of the top band, around the centre.
-        let rows = (0..40)
-            .filter(|&y| (400..600).any(|x| dark(&px[(y * w + x) as usize])))
-            .count();
-        let count = (0..40)
-            .flat_map(|y| (400..600).map(move |x| (y * w + x) as usize))
-            .filter(|&i| dark(&px[i]))
-            .count();
-        assert!(
-            rows >= 10 && count > 100,
-            "no title text: {rows} rows, {count} dark pixels"
-        );
+        let rows = (0..40).filter(|&y| (400..600).any(|x| dark(&px[(y * w + x) as usize]))).count();
+        let count =
+            (0..40).flat_map(|y| (400..600).map(move |x| (y * w + x) as usize)).filter(|&i| dark(&px[i])).count();
+        assert!(rows >= 10 && count > 100, "no title text: {rows} rows, {count} dark pixels");
         let _ = std::fs::remove_file(&path);
     }
 
@@ -1177,18 +960,10 @@ mod tests {
     fn empty_series_and_panels_do_not_panic() {
         let path = tmp("empty");
         let fig = Figure::new("empty", 600, 400)
-            .with_panel(
-                Panel::new("x", "y")
-                    .legend(true)
-                    .with_series(Series::line("none", vec![])),
-            )
+            .with_panel(Panel::new("x", "y").legend(true).with_series(Series::line("none", vec![])))
             .with_panel(Panel::new("x", "y").log_log())
             .with_panel(Panel::new("x", "y").with_series(Series::new(vec![(1.0, 2.0)]).markers()))
-            .with_panel(
-                Panel::new("x", "y")
-                    .y_log()
-                    .with_series(Series::new(vec![(0.0, -1.0), (1.0, 0.0)])),
-            );
+            .with_panel(Panel::new("x", "y").y_log().with_series(Series::new(vec![(0.0, -1.0), (1.0, 0.0)])));
         fig.save_png(&path).unwrap();
         assert_eq!(decode(&path).0, 600);
         let _ = std::fs::remove_file(&path);
@@ -1206,14 +981,11 @@ mod tests {
                     .legend(true)
                     .log_log()
                     .with_series(Series::line("same", same.clone()).dotted())
-                    .with_series(
-                        Series::line("negative", vec![(-1.0, -2.0), (-3.0, 4.0)]).dashed(),
-                    );
+                    .with_series(Series::line("negative", vec![(-1.0, -2.0), (-3.0, 4.0)]).dashed());
                 f = f.with_panel(panel);
             }
             f.save_png(&path).unwrap();
-            let f = Figure::new("huge", w, h)
-                .with_panel(Panel::new("x", "y").with_series(Series::new(weird.clone())));
+            let f = Figure::new("huge", w, h).with_panel(Panel::new("x", "y").with_series(Series::new(weird.clone())));
             let _ = f.save_png(&path); // may be refused (range not representable), must not panic
         }
         let _ = std::fs::remove_file(&path);
@@ -1221,34 +993,15 @@ mod tests {
 
     #[test]
     fn auto_range_ignores_nan_and_nonpositive_on_log() {
-        let pts = vec![
-            (0.0, 1.0),
-            (f64::NAN, 5.0),
-            (1.0, f64::INFINITY),
-            (2.0, 3.0),
-            (3.0, f64::NAN),
-        ];
-        let xs: Vec<f64> = pts
-            .iter()
-            .filter(|p| p.0.is_finite() && p.1.is_finite())
-            .map(|p| p.0)
-            .collect();
+        let pts = vec![(0.0, 1.0), (f64::NAN, 5.0), (1.0, f64::INFINITY), (2.0, 3.0), (3.0, f64::NAN)];
+        let xs: Vec<f64> = pts.iter().filter(|p| p.0.is_finite() && p.1.is_finite()).map(|p| p.0).collect();
         let ax = Axis::new("x", Scale::Linear, None, &xs, 5).unwrap();
-        assert!(
-            ax.lo < 0.0 && ax.lo > -0.2 && ax.hi > 2.0 && ax.hi < 2.2,
-            "{} {}",
-            ax.lo,
-            ax.hi
-        );
+        assert!(ax.lo < 0.0 && ax.lo > -0.2 && ax.hi > 2.0 && ax.hi < 2.2, "{} {}", ax.lo, ax.hi);
         let ly = Axis::new("y", Scale::Log, None, &[3e-3, 2.1e10], 6).unwrap();
         assert_eq!((ly.lo, ly.hi), (-3.0, 11.0));
         let path = tmp("nan");
         Figure::new("NaN", 500, 400)
-            .with_panel(
-                Panel::new("x", "y")
-                    .x_log()
-                    .with_series(Series::line("a", pts)),
-            )
+            .with_panel(Panel::new("x", "y").x_log().with_series(Series::line("a", pts)))
             .save_png(&path)
             .unwrap();
         let _ = std::fs::remove_file(&path);
@@ -1260,10 +1013,7 @@ mod tests {
         let labels: Vec<String> = ax.major.iter().map(|&v| ax.label(v)).collect();
         assert_eq!(labels, ["0", "5.0e9", "1.0e10", "1.5e10", "2.0e10"]);
         let ax = Axis::new("x", Scale::Linear, Some((0.0, 1.0)), &[], 5).unwrap();
-        assert_eq!(
-            ax.major.iter().map(|&v| ax.label(v)).collect::<Vec<_>>(),
-            ["0", "0.2", "0.4", "0.6", "0.8", "1.0"]
-        );
+        assert_eq!(ax.major.iter().map(|&v| ax.label(v)).collect::<Vec<_>>(), ["0", "0.2", "0.4", "0.6", "0.8", "1.0"]);
         let lg = Axis::new("x", Scale::Log, Some((1e-2, 1e3)), &[], 8).unwrap();
         assert_eq!(lg.label(lg.major[0]), "10⁻²");
         assert_eq!(lg.label(3.0), "10³");
@@ -1284,37 +1034,15 @@ mod tests {
         );
         let e = Figure::new("t", 500, 400).save_png(&path).unwrap_err();
         assert!(e.to_string().contains("no panels"), "{e}");
-        let e = two_panel_figure("t")
-            .save_png(Path::new("/nonexistent_dir/x.png"))
-            .unwrap_err();
-        assert!(
-            matches!(e, PlotError::Write { .. })
-                && e.to_string().contains("/nonexistent_dir/x.png"),
-            "{e}"
-        );
+        let e = two_panel_figure("t").save_png(Path::new("/nonexistent_dir/x.png")).unwrap_err();
+        assert!(matches!(e, PlotError::Write { .. }) && e.to_string().contains("/nonexistent_dir/x.png"), "{e}");
     }
 
     #[test]
     fn clipping_splits_lines_at_box_and_nan() {
         let b = [0.0, 1.0, 0.0, 1.0];
-        let l = clip_polylines(
-            &[
-                (-1.0, 0.5),
-                (0.5, 0.5),
-                (2.0, 0.5),
-                (f64::NAN, f64::NAN),
-                (0.2, 0.2),
-                (0.3, 0.3),
-            ],
-            b,
-        );
-        assert_eq!(
-            l,
-            vec![
-                vec![(0.0, 0.5), (0.5, 0.5), (1.0, 0.5)],
-                vec![(0.2, 0.2), (0.3, 0.3)]
-            ]
-        );
+        let l = clip_polylines(&[(-1.0, 0.5), (0.5, 0.5), (2.0, 0.5), (f64::NAN, f64::NAN), (0.2, 0.2), (0.3, 0.3)], b);
+        assert_eq!(l, vec![vec![(0.0, 0.5), (0.5, 0.5), (1.0, 0.5)], vec![(0.2, 0.2), (0.3, 0.3)]]);
     }
 
     #[test]
@@ -1324,22 +1052,14 @@ mod tests {
             let pts = (0..4000)
                 .map(|i| {
                     let t = i as f64 * 1e-6;
-                    (
-                        t,
-                        1e8 * (1.0 + k as f64) * (-(t * 1e3)).exp() * (1.0 + 0.1 * (t * 1e5).sin()),
-                    )
+                    (t, 1e8 * (1.0 + k as f64) * (-(t * 1e3)).exp() * (1.0 + 0.1 * (t * 1e5).sin()))
                 })
                 .collect();
-            p = p.with_series(
-                Series::line(format!("gauge {k}"), pts).color(sequential_color(k, 14)),
-            );
+            p = p.with_series(Series::line(format!("gauge {k}"), pts).color(sequential_color(k, 14)));
         }
         let path = tmp("many");
         let t = std::time::Instant::now();
-        Figure::new("14 x 4000", 1200, 800)
-            .with_panel(p)
-            .save_png(&path)
-            .unwrap();
+        Figure::new("14 x 4000", 1200, 800).with_panel(p).save_png(&path).unwrap();
         let dt = t.elapsed();
         eprintln!("14 series x 4000 points: {dt:?}");
         #[cfg(not(debug_assertions))]

@@ -9,18 +9,12 @@ use undex_core::reference::taylor_wave::{TaylorEnd, TaylorWave};
 
 /// The JWL set and E0 of a built-in explosive.
 pub fn library_explosive(name: &str) -> Result<(Jwl, f64, f64), String> {
-    let spec = crate::materials::library_material(name)
-        .ok_or_else(|| format!("unknown material \"{name}\""))??;
+    let spec = crate::materials::library_material(name).ok_or_else(|| format!("unknown material \"{name}\""))??;
     if spec.eos != EosKind::Jwl || spec.explosive.is_none() {
-        return Err(format!(
-            "material \"{name}\" is not an explosive with a JWL EOS"
-        ));
+        return Err(format!("material \"{name}\" is not an explosive with a JWL EOS"));
     }
-    let m = crate::materials::build_material(name, &spec)
-        .map_err(|e| format!("{}: {}", e.field, e.message))?;
-    let (Eos::Jwl(j), Some(ex)) = (&m.eos, &m.explosive) else {
-        unreachable!()
-    };
+    let m = crate::materials::build_material(name, &spec).map_err(|e| format!("{}: {}", e.field, e.message))?;
+    let (Eos::Jwl(j), Some(ex)) = (&m.eos, &m.explosive) else { unreachable!() };
     Ok((*j, ex.specific_energy, ex.detonation_velocity))
 }
 
@@ -34,9 +28,7 @@ pub fn taylor(
     out: &mut dyn Write,
 ) -> Result<(), String> {
     if !(time.is_finite() && time > 0.0) {
-        return Err(format!(
-            "--time must be a positive number of seconds, got {time}"
-        ));
+        return Err(format!("--time must be a positive number of seconds, got {time}"));
     }
     let (jwl, e0, _) = library_explosive(material)?;
     let wave = TaylorWave::new(&jwl, e0, end)?;
@@ -45,7 +37,11 @@ pub fn taylor(
     let x_max = x_max.unwrap_or(1.1 * d * time);
     let n = points.max(2);
     let io = |e: std::io::Error| e.to_string();
-    writeln!(out, "# Taylor wave behind a planar CJ detonation started at x = 0, t = 0 ({material}); end at x = 0: {end:?}").map_err(io)?;
+    writeln!(
+        out,
+        "# Taylor wave behind a planar CJ detonation started at x = 0, t = 0 ({material}); end at x = 0: {end:?}"
+    )
+    .map_err(io)?;
     writeln!(
         out,
         "# t = {time:e} s; D_CJ = {d} m/s; p_CJ = {} Pa; rho_CJ = {} kg/m3; u_CJ = {} m/s",
@@ -63,25 +59,12 @@ pub fn taylor(
         )
         .map_err(io)?;
     }
-    writeln!(
-        out,
-        "x_m,pressure_pa,density_kg_m3,velocity_m_s,specific_energy_j_kg"
-    )
-    .map_err(io)?;
-    let x_lo = if end == TaylorEnd::FreeEnd {
-        wave.escape_velocity() * time
-    } else {
-        0.0
-    };
+    writeln!(out, "x_m,pressure_pa,density_kg_m3,velocity_m_s,specific_energy_j_kg").map_err(io)?;
+    let x_lo = if end == TaylorEnd::FreeEnd { wave.escape_velocity() * time } else { 0.0 };
     for k in 0..n {
         let x = x_lo + (x_max - x_lo) * k as f64 / (n - 1) as f64;
         let s = wave.sample(x, time);
-        writeln!(
-            out,
-            "{x:e},{:e},{:e},{:e},{:e}",
-            s.pressure, s.density, s.velocity, s.specific_energy
-        )
-        .map_err(io)?;
+        writeln!(out, "{x:e},{:e},{:e},{:e},{:e}", s.pressure, s.density, s.velocity, s.specific_energy).map_err(io)?;
     }
     Ok(())
 }

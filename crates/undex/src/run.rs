@@ -41,13 +41,17 @@ impl std::str::FromStr for CheckpointEvery {
     fn from_str(s: &str) -> Result<Self, String> {
         let s = s.trim();
         if let Some(t) = s.strip_suffix('s') {
-            let t: f64 = t.trim().parse().map_err(|_| format!("`{s}`: expected a number of steps (500) or a simulated time in seconds (2e-6s)"))?;
+            let t: f64 = t.trim().parse().map_err(|_| {
+                format!("`{s}`: expected a number of steps (500) or a simulated time in seconds (2e-6s)")
+            })?;
             if !(t.is_finite() && t > 0.0) {
                 return Err(format!("`{s}`: the interval must be a positive time"));
             }
             Ok(CheckpointEvery::SimulatedTime(t))
         } else {
-            let n: u64 = s.parse().map_err(|_| format!("`{s}`: expected a number of steps (500) or a simulated time in seconds (2e-6s)"))?;
+            let n: u64 = s.parse().map_err(|_| {
+                format!("`{s}`: expected a number of steps (500) or a simulated time in seconds (2e-6s)")
+            })?;
             if n == 0 {
                 return Err("the checkpoint interval must be at least 1 step".to_string());
             }
@@ -127,23 +131,13 @@ pub fn run_case(case: &Case, opts: &RunOptions) -> Result<RunOutcome, RunError> 
 }
 
 /// Continue a run from its checkpoint.
-pub fn resume_case(
-    case: &Case,
-    opts: &RunOptions,
-    checkpoint: Checkpoint,
-) -> Result<RunOutcome, RunError> {
+pub fn resume_case(case: &Case, opts: &RunOptions, checkpoint: Checkpoint) -> Result<RunOutcome, RunError> {
     dispatch(case, opts, Some(checkpoint))
 }
 
-fn dispatch(
-    case: &Case,
-    opts: &RunOptions,
-    checkpoint: Option<Checkpoint>,
-) -> Result<RunOutcome, RunError> {
+fn dispatch(case: &Case, opts: &RunOptions, checkpoint: Option<Checkpoint>) -> Result<RunOutcome, RunError> {
     let work = || match case.geometry() {
-        crate::case::schema::GeometryKind::Planar => {
-            run_with(case, opts, Planar::<1, _>::new(CubicSpline), checkpoint)
-        }
+        crate::case::schema::GeometryKind::Planar => run_with(case, opts, Planar::<1, _>::new(CubicSpline), checkpoint),
         crate::case::schema::GeometryKind::Spherical => run_with(case, opts, Spherical, checkpoint),
     };
     match opts.threads {
@@ -224,73 +218,31 @@ impl Writer<'_> {
         let material: Vec<i32> = state.material.iter().map(|&m| m as i32).collect();
         let id: Vec<i32> = state.id.iter().map(|&m| m as i32).collect();
         let data = [
-            PointData {
-                name: "density_kg_m3",
-                values: Values::Scalar(&density),
-            },
-            PointData {
-                name: "velocity_m_s",
-                values: Values::Vector3(&velocity),
-            },
-            PointData {
-                name: "pressure_pa",
-                values: Values::Scalar(&pressure),
-            },
-            PointData {
-                name: "specific_energy_j_kg",
-                values: Values::Scalar(&energy),
-            },
-            PointData {
-                name: "smoothing_length_m",
-                values: Values::Scalar(&h),
-            },
-            PointData {
-                name: "sound_speed_m_s",
-                values: Values::Scalar(&c),
-            },
-            PointData {
-                name: "burn_fraction",
-                values: Values::Scalar(&state.burn_fraction),
-            },
-            PointData {
-                name: "material",
-                values: Values::Int(&material),
-            },
-            PointData {
-                name: "id",
-                values: Values::Int(&id),
-            },
+            PointData { name: "density_kg_m3", values: Values::Scalar(&density) },
+            PointData { name: "velocity_m_s", values: Values::Vector3(&velocity) },
+            PointData { name: "pressure_pa", values: Values::Scalar(&pressure) },
+            PointData { name: "specific_energy_j_kg", values: Values::Scalar(&energy) },
+            PointData { name: "smoothing_length_m", values: Values::Scalar(&h) },
+            PointData { name: "sound_speed_m_s", values: Values::Scalar(&c) },
+            PointData { name: "burn_fraction", values: Values::Scalar(&state.burn_fraction) },
+            PointData { name: "material", values: Values::Int(&material) },
+            PointData { name: "id", values: Values::Int(&id) },
         ];
         write_atomic_with(&self.dir.join(&rel), |w| write_vtp(w, &points, &data))?;
         Ok(rel)
     }
 
     fn collection(&self, snapshots: &[(f64, String)]) -> std::io::Result<()> {
-        let entries: Vec<(f64, &str)> = snapshots
-            .iter()
-            .map(|(t, p)| (*t, p.strip_prefix("snapshots/").unwrap_or(p)))
-            .collect();
-        write_atomic_with(&self.dir.join("snapshots/particles.pvd"), |w| {
-            write_pvd(w, &entries)
-        })
+        let entries: Vec<(f64, &str)> =
+            snapshots.iter().map(|(t, p)| (*t, p.strip_prefix("snapshots/").unwrap_or(p))).collect();
+        write_atomic_with(&self.dir.join("snapshots/particles.pvd"), |w| write_pvd(w, &entries))
     }
 
     fn gauges(&self, record: &RunRecord) -> std::io::Result<()> {
         let names: Vec<String> = self.case.gauges.iter().map(|g| g.name.clone()).collect();
-        let interval = self
-            .case
-            .spec
-            .output
-            .gauge_interval_s
-            .unwrap_or(self.case.end_time() / 5000.0);
+        let interval = self.case.spec.output.gauge_interval_s.unwrap_or(self.case.end_time() / 5000.0);
         write_atomic_with(&self.dir.join("gauges.csv"), |w| {
-            write_gauges(
-                w,
-                &names,
-                &record.gauge_time,
-                &record.gauge_pressure,
-                interval,
-            )
+            write_gauges(w, &names, &record.gauge_time, &record.gauge_pressure, interval)
         })
     }
 
@@ -304,13 +256,7 @@ impl Writer<'_> {
     ) -> std::io::Result<String> {
         std::fs::create_dir_all(self.dir.join("checkpoint"))?;
         let rel = "checkpoint/checkpoint.bin".to_string();
-        let mut c = Checkpoint::new(
-            &self.case.path,
-            &self.case.text,
-            draw_figures,
-            state,
-            record,
-        );
+        let mut c = Checkpoint::new(&self.case.path, &self.case.text, draw_figures, state, record);
         c.record.wall_time_before += wall_time;
         write_atomic(&self.dir.join(&rel), &c.to_bytes())?;
         Ok(rel)
@@ -366,13 +312,7 @@ fn run_with<G: Geometry<1>>(
     let end = case.end_time();
     let times = &case.output_times;
     let tol = 1e-12 * end;
-    let mut progress = Progress::new(
-        &opts.label,
-        sim.time(),
-        end,
-        opts.show_progress,
-        opts.bar.clone(),
-    );
+    let mut progress = Progress::new(&opts.label, sim.time(), end, opts.show_progress, opts.bar.clone());
     let mut last_checkpoint = (sim.step(), sim.time());
     let mut checkpoint_path = None;
 
@@ -388,10 +328,7 @@ fn run_with<G: Geometry<1>>(
         let tg = Instant::now();
         record.gauge_time.push(sim.time());
         for (k, g) in case.gauges.iter().enumerate() {
-            record.gauge_pressure[k].push(
-                sim.interpolate(&[g.position], Field::Pressure)
-                    .unwrap_or(f64::NAN),
-            );
+            record.gauge_pressure[k].push(sim.interpolate(&[g.position], Field::Pressure).unwrap_or(f64::NAN));
         }
         sim.add_gauge_time(tg.elapsed().as_secs_f64());
         // outputs at the requested times
@@ -404,9 +341,7 @@ fn run_with<G: Geometry<1>>(
                 record.profiles.push((t, writer.profile(&name, x, f, st)?));
             }
             if out.snapshots {
-                record
-                    .snapshots
-                    .push((t, writer.snapshot(&format!("particles_{k:04}"), x, f, st)?));
+                record.snapshots.push((t, writer.snapshot(&format!("particles_{k:04}"), x, f, st)?));
                 writer.collection(&record.snapshots)?;
             }
             record.next_output += 1;
@@ -417,20 +352,13 @@ fn run_with<G: Geometry<1>>(
         if sim.step() >= case.spec.time.max_steps {
             break RunStatus::Failed(Failure {
                 quantity: "step count".to_string(),
-                problem: format!(
-                    "reached time.max_steps = {} before the end time",
-                    case.spec.time.max_steps
-                ),
+                problem: format!("reached time.max_steps = {} before the end time", case.spec.time.max_steps),
                 particle: None,
                 step: sim.step(),
                 time: sim.time(),
             });
         }
-        let target = times
-            .get(record.next_output)
-            .copied()
-            .unwrap_or(end)
-            .min(end);
+        let target = times.get(record.next_output).copied().unwrap_or(end).min(end);
         let remaining = target - sim.time();
         let (dt, land) = if dt_stable >= remaining {
             (remaining, Some(target))
@@ -459,12 +387,8 @@ fn run_with<G: Geometry<1>>(
                 CheckpointEvery::SimulatedTime(t) => sim.time() - last_checkpoint.1 >= t,
             };
             if due {
-                checkpoint_path = Some(writer.checkpoint(
-                    &sim.state,
-                    &record,
-                    opts.draw_figures,
-                    wall.elapsed().as_secs_f64(),
-                )?);
+                checkpoint_path =
+                    Some(writer.checkpoint(&sim.state, &record, opts.draw_figures, wall.elapsed().as_secs_f64())?);
                 last_checkpoint = (sim.step(), sim.time());
             }
         }
@@ -477,26 +401,17 @@ fn run_with<G: Geometry<1>>(
     match &status {
         RunStatus::Completed => {}
         RunStatus::Interrupted(_) => {
-            checkpoint_path = Some(writer.checkpoint(
-                &sim.state,
-                &record,
-                opts.draw_figures,
-                wall.elapsed().as_secs_f64(),
-            )?);
+            checkpoint_path =
+                Some(writer.checkpoint(&sim.state, &record, opts.draw_figures, wall.elapsed().as_secs_f64())?);
         }
         RunStatus::Failed(f) => {
             // The persistent state is still that of the start of the failing step.
-            checkpoint_path = Some(writer.checkpoint(
-                &sim.state,
-                &record,
-                opts.draw_figures,
-                wall.elapsed().as_secs_f64(),
-            )?);
+            checkpoint_path =
+                Some(writer.checkpoint(&sim.state, &record, opts.draw_figures, wall.elapsed().as_secs_f64())?);
             if let Some((x, fields, t, step)) = sim.last_good() {
                 let snap = writer.snapshot("last_good", x, fields, &sim.state)?;
                 let prof = writer.profile("last_good", x, fields, &sim.state)?;
-                last_good_json =
-                    json!({ "time_s": t, "step": step, "snapshot": snap, "profile": prof });
+                last_good_json = json!({ "time_s": t, "step": step, "snapshot": snap, "profile": prof });
             }
             failure_json = json!({
                 "message": f.to_string(),
@@ -517,9 +432,7 @@ fn run_with<G: Geometry<1>>(
     let steps = sim.step();
     let n = sim.len();
     let final_totals = match status {
-        RunStatus::Completed | RunStatus::Interrupted(_) => {
-            sim.evaluate().ok().map(|_| totals_vec(&sim.totals()))
-        }
+        RunStatus::Completed | RunStatus::Interrupted(_) => sim.evaluate().ok().map(|_| totals_vec(&sim.totals())),
         RunStatus::Failed(_) => None,
     };
     let initial = record.initial_totals.clone();
@@ -613,17 +526,8 @@ fn run_with<G: Geometry<1>>(
             }
         }
     }
-    write_atomic(
-        &dir.join("summary.json"),
-        serde_json::to_string_pretty(&summary)
-            .expect("json")
-            .as_bytes(),
-    )?;
-    Ok(RunOutcome {
-        status,
-        summary,
-        out_dir: dir.to_path_buf(),
-    })
+    write_atomic(&dir.join("summary.json"), serde_json::to_string_pretty(&summary).expect("json").as_bytes())?;
+    Ok(RunOutcome { status, summary, out_dir: dir.to_path_buf() })
 }
 
 fn finite_or_null(v: f64) -> Value {

@@ -230,7 +230,12 @@ fn bad_inputs_are_refused_with_a_clear_message() {
             }
         }
         if !problems.is_empty() {
-            failures.push(format!("{name} ({}): {}\n    got: {}", h.tests.unwrap(), problems.join("; "), out.describe()));
+            failures.push(format!(
+                "{name} ({}): {}\n    got: {}",
+                h.tests.unwrap(),
+                problems.join("; "),
+                out.describe()
+            ));
         }
     }
     assert!(
@@ -297,7 +302,8 @@ fn unreadable_paths_are_refused() {
     let mut failures = Vec::new();
     for (path, what) in [(&missing, "a missing file"), (&dir, "a directory")] {
         let out = undex(&["check".as_ref(), path.as_os_str()]);
-        let problems = refusal_problems(&out, &path.display().to_string(), &["cannot read the case file".to_string()], 10.0);
+        let problems =
+            refusal_problems(&out, &path.display().to_string(), &["cannot read the case file".to_string()], 10.0);
         if !problems.is_empty() {
             failures.push(format!("{what}: {}\n    got: {}", problems.join("; "), out.describe()));
         }
@@ -313,7 +319,8 @@ fn unreadable_paths_are_refused() {
 
 /// Names of the entries of a directory, sorted.
 fn listing(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    let mut v: Vec<String> =
+        fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
     v.sort();
     v
 }
@@ -339,7 +346,14 @@ fn run_on_bad_input_creates_no_output() {
         let out_dir = tmp.join(format!("out_{i}"));
         let o = undex_in(
             Some(&tmp),
-            &["run".as_ref(), case.as_os_str(), "--out".as_ref(), out_dir.as_os_str(), "-q".as_ref(), "--no-figures".as_ref()],
+            &[
+                "run".as_ref(),
+                case.as_os_str(),
+                "--out".as_ref(),
+                out_dir.as_os_str(),
+                "-q".as_ref(),
+                "--no-figures".as_ref(),
+            ],
             Duration::from_secs(30),
             Some(2 << 20),
         );
@@ -366,7 +380,15 @@ fn run_on_bad_input_creates_no_output() {
     let good = inputs("good").join("minimal.toml");
     let o = undex_in(
         Some(&tmp),
-        &["run".as_ref(), good.as_os_str(), "--set".as_ref(), "novalue".as_ref(), "--out".as_ref(), out_dir.as_os_str(), "-q".as_ref()],
+        &[
+            "run".as_ref(),
+            good.as_os_str(),
+            "--set".as_ref(),
+            "novalue".as_ref(),
+            "--out".as_ref(),
+            out_dir.as_os_str(),
+            "-q".as_ref(),
+        ],
         Duration::from_secs(30),
         None,
     );
@@ -389,24 +411,44 @@ fn run_refuses_a_non_empty_output_directory() {
     fs::write(out_dir.join("keep.txt"), b"precious results\n").unwrap();
     fs::write(out_dir.join("sub/deep.csv"), b"t,p\n0,1\n").unwrap();
     let good = inputs("good").join("minimal.toml");
-    let o = undex(&["run".as_ref(), good.as_os_str(), "--out".as_ref(), out_dir.as_os_str(), "-q".as_ref(), "--no-figures".as_ref()]);
+    let o = undex(&[
+        "run".as_ref(),
+        good.as_os_str(),
+        "--out".as_ref(),
+        out_dir.as_os_str(),
+        "-q".as_ref(),
+        "--no-figures".as_ref(),
+    ]);
     let mut failures = Vec::new();
     if o.code != Some(EXIT_BAD_INPUT) || o.panicked() {
         failures.push(format!("run into a non-empty directory: {}", o.describe()));
     }
     if !o.stderr.contains(&out_dir.display().to_string()) || !o.stderr.contains("--force") {
-        failures.push(format!("the message should name {} and suggest --force; got: {}", out_dir.display(), o.stderr.trim()));
+        failures.push(format!(
+            "the message should name {} and suggest --force; got: {}",
+            out_dir.display(),
+            o.stderr.trim()
+        ));
     }
     if listing(&out_dir) != ["keep.txt", "sub"] || listing(&out_dir.join("sub")) != ["deep.csv"] {
         failures.push(format!("the directory was changed: {:?}", listing(&out_dir)));
     }
-    if fs::read(out_dir.join("keep.txt")).unwrap() != b"precious results\n" || fs::read(out_dir.join("sub/deep.csv")).unwrap() != b"t,p\n0,1\n" {
+    if fs::read(out_dir.join("keep.txt")).unwrap() != b"precious results\n"
+        || fs::read(out_dir.join("sub/deep.csv")).unwrap() != b"t,p\n0,1\n"
+    {
         failures.push("the files in the directory were changed".to_string());
     }
     // --out naming an existing file: refused, the file untouched
     let file = tmp.join("a_file");
     fs::write(&file, b"not a directory\n").unwrap();
-    let o = undex(&["run".as_ref(), good.as_os_str(), "--out".as_ref(), file.as_os_str(), "-q".as_ref(), "--no-figures".as_ref()]);
+    let o = undex(&[
+        "run".as_ref(),
+        good.as_os_str(),
+        "--out".as_ref(),
+        file.as_os_str(),
+        "-q".as_ref(),
+        "--no-figures".as_ref(),
+    ]);
     if o.code != Some(EXIT_BAD_INPUT) || o.panicked() || fs::read(&file).unwrap() != b"not a directory\n" {
         failures.push(format!("run --out <existing file>: {}", o.describe()));
     }
@@ -438,29 +480,147 @@ impl Rng {
 /// Numbers that stress the checks. Magnitudes between 1e-12 and 1e-4 are left out on
 /// purpose: as spacings they would give legal but huge particle sets (slow, not bugs).
 const NUMBERS: &[&str] = &[
-    "nan", "+nan", "-nan", "inf", "+inf", "-inf", "0", "0.0", "-0.0", "-1", "1", "2", "-1.5", "0.5", "1e308", "-1e308",
-    "1.7976931348623157e308", "1e309", "1e-308", "5e-324", "2.5e-320", "9223372036854775807", "-9223372036854775808",
-    "9223372036854775808", "18446744073709551616", "100000000000", "4294967296", "1e20", "-1e20", "1e-15", "1e-300",
-    "1_000", "0x10", "0o7", "0b1", "1e", ".5", "5.", "01", "1__0", "true", "\"1.0\"", "[]", "{}", "1979-05-27",
+    "nan",
+    "+nan",
+    "-nan",
+    "inf",
+    "+inf",
+    "-inf",
+    "0",
+    "0.0",
+    "-0.0",
+    "-1",
+    "1",
+    "2",
+    "-1.5",
+    "0.5",
+    "1e308",
+    "-1e308",
+    "1.7976931348623157e308",
+    "1e309",
+    "1e-308",
+    "5e-324",
+    "2.5e-320",
+    "9223372036854775807",
+    "-9223372036854775808",
+    "9223372036854775808",
+    "18446744073709551616",
+    "100000000000",
+    "4294967296",
+    "1e20",
+    "-1e20",
+    "1e-15",
+    "1e-300",
+    "1_000",
+    "0x10",
+    "0o7",
+    "0b1",
+    "1e",
+    ".5",
+    "5.",
+    "01",
+    "1__0",
+    "true",
+    "\"1.0\"",
+    "[]",
+    "{}",
+    "1979-05-27",
 ];
 
 const STRINGS: &[&str] = &[
-    "", " ", "cylindrical", "spherical", "planar", "fake", "real", "artificial", "slow", "ramp_beta", "wall", "free",
-    "symmetry", "min", "max", "left", "point", "plane", "summation", "constant", "price2008", "jwl", "ideal_gas",
-    "water_polynomial", "tnt_liu2003", "water_liu2003", "ideal_gas_gamma_1.4", "my_tnt", "my_water", "granite", "é",
-    "../../x", "a\\\"b", "sod", "noh", "profiles", "contours",
+    "",
+    " ",
+    "cylindrical",
+    "spherical",
+    "planar",
+    "fake",
+    "real",
+    "artificial",
+    "slow",
+    "ramp_beta",
+    "wall",
+    "free",
+    "symmetry",
+    "min",
+    "max",
+    "left",
+    "point",
+    "plane",
+    "summation",
+    "constant",
+    "price2008",
+    "jwl",
+    "ideal_gas",
+    "water_polynomial",
+    "tnt_liu2003",
+    "water_liu2003",
+    "ideal_gas_gamma_1.4",
+    "my_tnt",
+    "my_water",
+    "granite",
+    "é",
+    "../../x",
+    "a\\\"b",
+    "sod",
+    "noh",
+    "profiles",
+    "contours",
 ];
 
 const JUNK_LINES: &[&str] = &[
-    "[[region]]", "[region]", "[case]", "[time]", "[[boundary]]", "[[gauge]]", "[detonation]", "[[detonation.initiation]]",
-    "[materials.x]", "[materials.x.parameters]", "[region.grading]", "[scheme.viscosity]", "[domain]", "[output]",
-    "[analysis]", "x = 1", "= 1", "x =", "\"", "'", "[", "]]", "[[", "a.b.c = 1", "region = 5", "case = \"x\"",
-    "name = \"dup\"", "particles = 0", "material = \"tnt_liu2003\"", "kind = \"symmetry\"", "side = \"min\"",
-    "position_m = 0.0", "x_min_m = 0.0", "x_max_m = 0.0", "é = 1", "\u{0}", "\t\t", "\r", "#", "[[]]", "[.]",
-    "x = [1, 2", "x = { a = 1", "x = \"\"\"", "x = '''", "geometry = \"spherical\"", "dimension = 2",
+    "[[region]]",
+    "[region]",
+    "[case]",
+    "[time]",
+    "[[boundary]]",
+    "[[gauge]]",
+    "[detonation]",
+    "[[detonation.initiation]]",
+    "[materials.x]",
+    "[materials.x.parameters]",
+    "[region.grading]",
+    "[scheme.viscosity]",
+    "[domain]",
+    "[output]",
+    "[analysis]",
+    "x = 1",
+    "= 1",
+    "x =",
+    "\"",
+    "'",
+    "[",
+    "]]",
+    "[[",
+    "a.b.c = 1",
+    "region = 5",
+    "case = \"x\"",
+    "name = \"dup\"",
+    "particles = 0",
+    "material = \"tnt_liu2003\"",
+    "kind = \"symmetry\"",
+    "side = \"min\"",
+    "position_m = 0.0",
+    "x_min_m = 0.0",
+    "x_max_m = 0.0",
+    "é = 1",
+    "\u{0}",
+    "\t\t",
+    "\r",
+    "#",
+    "[[]]",
+    "[.]",
+    "x = [1, 2",
+    "x = { a = 1",
+    "x = \"\"\"",
+    "x = '''",
+    "geometry = \"spherical\"",
+    "dimension = 2",
 ];
 
-const SPECIAL: &[&str] = &["é", "µ", "→", "\u{0}", "\u{feff}", "\t", "\r", "\n", "\"", "'", "[", "]", "=", "#", "\\", "{", "}", ",", ".", "-", "+", " "];
+const SPECIAL: &[&str] = &[
+    "é", "µ", "→", "\u{0}", "\u{feff}", "\t", "\r", "\n", "\"", "'", "[", "]", "=", "#", "\\", "{", "}", ",", ".", "-",
+    "+", " ",
+];
 
 /// A random number, avoiding the slow middle range of spacings (see NUMBERS).
 fn random_number(rng: &mut Rng) -> String {
@@ -616,11 +776,40 @@ fn mutate(rng: &mut Rng, text: &mut Vec<u8>) -> String {
 /// A random `--set` argument: mostly real keys, sometimes odd ones.
 fn random_set(rng: &mut Rng) -> String {
     const KEYS: &[&str] = &[
-        "time.end_s", "case.name", "case.dimension", "case.geometry", "region[0].particles", "region[1].x_min_m",
-        "region.0.x_max_m", "region[0].material", "region[0].grading.growth", "detonation.model", "detonation.burn",
-        "scheme.cfl", "scheme.viscosity.alpha", "materials.my_tnt.parameters.r1", "boundary[0].kind", "gauge[0].position_m",
-        "output.figures", "time.output_times_s", "region[9].x_min_m", "region", "case", "x.y.z", "region[0]", "region[].x",
-        "region.-1.x", "[0]", "a..b", ".", "[]", "..", "", " ", "region[0].x[0]", "time.end_s.x",
+        "time.end_s",
+        "case.name",
+        "case.dimension",
+        "case.geometry",
+        "region[0].particles",
+        "region[1].x_min_m",
+        "region.0.x_max_m",
+        "region[0].material",
+        "region[0].grading.growth",
+        "detonation.model",
+        "detonation.burn",
+        "scheme.cfl",
+        "scheme.viscosity.alpha",
+        "materials.my_tnt.parameters.r1",
+        "boundary[0].kind",
+        "gauge[0].position_m",
+        "output.figures",
+        "time.output_times_s",
+        "region[9].x_min_m",
+        "region",
+        "case",
+        "x.y.z",
+        "region[0]",
+        "region[].x",
+        "region.-1.x",
+        "[0]",
+        "a..b",
+        ".",
+        "[]",
+        "..",
+        "",
+        " ",
+        "region[0].x[0]",
+        "time.end_s.x",
     ];
     let key = *rng.pick(KEYS);
     let value = match rng.below(3) {
@@ -678,7 +867,9 @@ fn the_case_parser_never_panics_on_mutated_input() {
         for _ in 0..threads {
             s.spawn(|| loop {
                 let i = next.fetch_add(1, Ordering::Relaxed);
-                let Some((path, sets, desc)) = jobs.get(i) else { break };
+                let Some((path, sets, desc)) = jobs.get(i) else {
+                    break;
+                };
                 let mut args: Vec<&std::ffi::OsStr> = vec!["check".as_ref(), path.as_os_str()];
                 for s in sets {
                     args.push("--set".as_ref());

@@ -31,7 +31,8 @@ fn every_case_runs_a_few_steps() {
         let out = temp_dir(&format!("smoke-{name}"));
         let o = run(&["check", c.to_str().unwrap()]);
         assert_ok(&o, &format!("check {name}"));
-        let o = run(&["run", c.to_str().unwrap(), "--out", out.to_str().unwrap(), "--force", "-q", "--stop-after", "5"]);
+        let o =
+            run(&["run", c.to_str().unwrap(), "--out", out.to_str().unwrap(), "--force", "-q", "--stop-after", "5"]);
         assert_eq!(o.status.code(), Some(4), "{name}: {}", String::from_utf8_lossy(&o.stderr));
         let s = summary(&out);
         assert_eq!(s["status"], "interrupted", "{name}");

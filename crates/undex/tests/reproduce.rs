@@ -10,12 +10,22 @@ fn reproduce_quick_writes_the_report() {
     let o = run(&["reproduce", "--quick", "-q", "--out", out.to_str().unwrap()]);
     assert_ok(&o, "reproduce --quick");
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
-    for fig in ["fig1_pressure", "fig2_density", "fig3_velocity", "fig4_slab_peak_pressure", "fig5_slab_history_2.5a", "fig6_sphere_peak_pressure", "fig_taylor_wave", "fig_ratio_real_artificial"] {
+    for fig in [
+        "fig1_pressure",
+        "fig2_density",
+        "fig3_velocity",
+        "fig4_slab_peak_pressure",
+        "fig5_slab_history_2.5a",
+        "fig6_sphere_peak_pressure",
+        "fig_taylor_wave",
+        "fig_ratio_real_artificial",
+    ] {
         assert!(out.join(format!("figures/{fig}.png")).exists(), "{fig}.png");
         assert!(report.contains(&format!("figures/{fig}.png")), "report shows {fig}");
     }
     assert!(report.contains("## The paper's claims"));
-    let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let claims = s["claims"].as_array().unwrap();
     assert!(claims.len() >= 10, "{} claims", claims.len());
     for c in claims {

@@ -128,7 +128,13 @@ fn failure_is_diagnosed_and_the_last_good_state_kept() {
     let o = run_owned(&slab_args(out.to_str().unwrap(), &["--set", &set]));
     assert_eq!(o.status.code(), Some(3), "{}", String::from_utf8_lossy(&o.stderr));
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("time step") && err.contains("below the floor") && err.contains("particle index") && err.contains("at step"), "{err}");
+    assert!(
+        err.contains("time step")
+            && err.contains("below the floor")
+            && err.contains("particle index")
+            && err.contains("at step"),
+        "{err}"
+    );
     let s = summary(&out);
     assert_eq!(s["status"], "failed");
     assert_eq!(s["failure"]["quantity"], "time step");
@@ -146,7 +152,10 @@ fn leaving_the_domain_is_diagnosed() {
     let out = d.join("run");
     // Artificial model: the free end expands at once; a domain ending 0.1 mm beyond the
     // charge is left within a few microseconds.
-    let o = run_owned(&slab_args(out.to_str().unwrap(), &["--set", "detonation.model=artificial", "--set", "domain.x_max_m=0.1001"]));
+    let o = run_owned(&slab_args(
+        out.to_str().unwrap(),
+        &["--set", "detonation.model=artificial", "--set", "domain.x_max_m=0.1001"],
+    ));
     assert_eq!(o.status.code(), Some(3), "{}", String::from_utf8_lossy(&o.stderr));
     let s = summary(&out);
     assert_eq!(s["failure"]["quantity"], "position");

@@ -6,10 +6,11 @@ use common::*;
 
 fn run_case(name: &str, rel: &str, sets: &[String]) -> serde_json::Value {
     let out = temp_dir(name);
-    let mut args: Vec<String> = ["run", case(rel).to_str().unwrap(), "--out", out.to_str().unwrap(), "--force", "-q", "--no-figures"]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
+    let mut args: Vec<String> =
+        ["run", case(rel).to_str().unwrap(), "--out", out.to_str().unwrap(), "--force", "-q", "--no-figures"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
     for s in sets {
         args.push("--set".into());
         args.push(s.clone());
@@ -45,7 +46,11 @@ fn sod_shock_tube_converges_to_the_exact_solution() {
 }
 
 fn slab(n: u64) -> serde_json::Value {
-    let s = run_case(&format!("slab{n}"), "cases/liu2003/tnt_slab_detonation/case.toml", &[format!("region[0].particles={n}")]);
+    let s = run_case(
+        &format!("slab{n}"),
+        "cases/liu2003/tnt_slab_detonation/case.toml",
+        &[format!("region[0].particles={n}")],
+    );
     assert_eq!(s["status"], "completed");
     s
 }
@@ -100,7 +105,11 @@ fn slab_detonation_matches_the_cj_taylor_wave() {
 /// p = 8.3759e9 Pa (seed). Tolerance 1e-4 relative, velocity exactly zero.
 #[test]
 fn artificial_model_starts_at_the_constant_volume_state() {
-    let s = run_case("slab-art", "cases/liu2003/tnt_slab_detonation/case.toml", &["detonation.model=artificial".into(), "region[0].particles=400".into(), "time.end_s=1e-6".into()]);
+    let s = run_case(
+        "slab-art",
+        "cases/liu2003/tnt_slab_detonation/case.toml",
+        &["detonation.model=artificial".into(), "region[0].particles=400".into(), "time.end_s=1e-6".into()],
+    );
     let k = &s["key_numbers"];
     for key in ["initial_pressure_min_pa", "initial_pressure_max_pa"] {
         let p = k[key].as_f64().unwrap();

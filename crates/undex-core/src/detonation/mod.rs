@@ -23,10 +23,7 @@ pub use programmed_burn::{BurnRule, Initiation};
 #[derive(Clone, Debug, PartialEq)]
 pub enum Detonation<const D: usize> {
     /// Programmed burn from the initiation geometry.
-    Real {
-        initiation: Vec<Initiation<D>>,
-        rule: BurnRule,
-    },
+    Real { initiation: Vec<Initiation<D>>, rule: BurnRule },
     /// Whole charge converted to products at constant volume at t = 0.
     Artificial,
 }
@@ -37,10 +34,9 @@ impl<const D: usize> Detonation<D> {
     pub fn lighting_time(&self, x: &[f64; D], detonation_velocity: f64) -> f64 {
         match self {
             Detonation::Artificial => 0.0,
-            Detonation::Real { initiation, .. } => initiation
-                .iter()
-                .map(|g| g.distance(x) / detonation_velocity)
-                .fold(f64::INFINITY, f64::min),
+            Detonation::Real { initiation, .. } => {
+                initiation.iter().map(|g| g.distance(x) / detonation_velocity).fold(f64::INFINITY, f64::min)
+            }
         }
     }
 
@@ -59,9 +55,7 @@ impl<const D: usize> Detonation<D> {
     ) -> f64 {
         match self {
             Detonation::Artificial => 1.0,
-            Detonation::Real { rule, .. } => {
-                previous.max(rule.fraction(time, lighting_time, h, density, ex))
-            }
+            Detonation::Real { rule, .. } => previous.max(rule.fraction(time, lighting_time, h, density, ex)),
         }
     }
 }

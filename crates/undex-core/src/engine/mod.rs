@@ -23,7 +23,6 @@ mod rates;
 
 pub use interaction::InteractionSet;
 
-
 use crate::boundary::Boundary;
 use crate::conduction::PriceConductivity;
 use crate::detonation::Detonation;
@@ -201,7 +200,13 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
         if fresh_start {
             for i in 0..state.len() {
                 state.initial_smoothing_length[i] = scheme.initial_smoothing_length.unwrap_or_else(|| {
-                    smoothing_length(&geometry, scheme.h_factor, &state.position[i], state.mass[i], state.half[i].density)
+                    smoothing_length(
+                        &geometry,
+                        scheme.h_factor,
+                        &state.position[i],
+                        state.mass[i],
+                        state.half[i].density,
+                    )
                 });
             }
             for i in 0..state.len() {
@@ -412,7 +417,15 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
         let max_h_factor = self.scheme.max_h_factor.unwrap_or(f64::INFINITY);
         let time = self.state.time;
         let ParticleState {
-            half, previous_rates, position, mass, material, lighting_time, burn_fraction, initial_smoothing_length, ..
+            half,
+            previous_rates,
+            position,
+            mass,
+            material,
+            lighting_time,
+            burn_fraction,
+            initial_smoothing_length,
+            ..
         } = &mut self.state;
         let (half, previous_rates, position, mass, material, lighting_time, initial_h) =
             (&*half, &*previous_rates, &*position, &*mass, &*material, &*lighting_time, &*initial_smoothing_length);
@@ -441,7 +454,14 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
                     }
                 }
                 .min(max_h_factor * initial_h[i]);
-                *out = FullStep { density, velocity, specific_energy, smoothing_length: h, pressure: 0.0, sound_speed: 0.0 };
+                *out = FullStep {
+                    density,
+                    velocity,
+                    specific_energy,
+                    smoothing_length: h,
+                    pressure: 0.0,
+                    sound_speed: 0.0,
+                };
                 if with_eos {
                     eos_one(out, burn, &materials[material[i] as usize], detonation.as_ref(), time, lighting_time[i]);
                 }
@@ -455,14 +475,11 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
         let ParticleState { material, lighting_time, burn_fraction, .. } = &mut self.state;
         let (material, lighting_time) = (&*material, &*lighting_time);
         let (materials, detonation) = (&self.materials, &self.detonation);
-        self.current
-            .par_iter_mut()
-            .zip(burn_fraction.par_iter_mut())
-            .enumerate()
-            .with_min_len(chunk(n))
-            .for_each(|(i, (out, burn))| {
+        self.current.par_iter_mut().zip(burn_fraction.par_iter_mut()).enumerate().with_min_len(chunk(n)).for_each(
+            |(i, (out, burn))| {
                 eos_one(out, burn, &materials[material[i] as usize], detonation.as_ref(), time, lighting_time[i]);
-            });
+            },
+        );
     }
 
     /// ρ_i = Σ_j m_j W_ij + m_i W_ii over the interaction set.
@@ -501,7 +518,13 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
         let bad = |i: usize| -> Option<(&'static str, String)> {
             let s = &self.current[i];
             let x = &self.state.position[i];
-            let describe = |v: f64| if v.is_nan() { "is NaN".to_string() } else { format!("is not finite ({v})") };
+            let describe = |v: f64| {
+                if v.is_nan() {
+                    "is NaN".to_string()
+                } else {
+                    format!("is not finite ({v})")
+                }
+            };
             if !crate::vector::is_finite(x) {
                 return Some(("position", "is not finite".to_string()));
             }

@@ -77,7 +77,8 @@ fn pair<const D: usize, G: Geometry<D>>(
     let db = &set.data[b];
     let vab = sub(&da.v, &db.v);
     let inv_rho_mean = 2.0 / (da.rho + db.rho);
-    let v = scheme.viscosity.term_with_inverse_density(dot(&vab, &g.x_ij), g.r2, h_ab, 0.5 * (da.c + db.c), inv_rho_mean);
+    let v =
+        scheme.viscosity.term_with_inverse_density(dot(&vab, &g.x_ij), g.r2, h_ab, 0.5 * (da.c + db.c), inv_rho_mean);
     acc.mu_max = acc.mu_max.max(v.mu_abs);
     let vg = dot(&da.v, &g.grad_i) + dot(&db.v, &g.grad_j);
     match scheme.formulation {
@@ -130,7 +131,8 @@ pub(super) fn compute<const D: usize, G: Geometry<D>>(
             // At rest without pressure, with every neighbour likewise: all terms are
             // exactly zero (v_ij = 0, p = 0, Π = 0, no pressure or energy difference to
             // conduct), so the pair loop is skipped; the result is bitwise the same.
-            let quiescent = !set.active[a] && neighbours.iter().all(|&b| !set.active[b as usize]) && scheme.conduction.is_none();
+            let quiescent =
+                !set.active[a] && neighbours.iter().all(|&b| !set.active[b as usize]) && scheme.conduction.is_none();
             if !quiescent {
                 for &b in neighbours {
                     pairs += pair(geometry, scheme, set, a, b as usize, &mut acc) as u64;

@@ -146,6 +146,9 @@ mod tests {
     #[test]
     fn rejects_bad_parameters() {
         assert_eq!(Jwl::new(3.7e11, 3.2e9, -1.0, 0.95, 0.3, 1630.0).unwrap_err().parameter, "r1");
-        assert_eq!(Jwl::new(3.7e11, 3.2e9, 4.15, 0.95, 0.3, f64::INFINITY).unwrap_err().parameter, "reference_density_kg_m3");
+        assert_eq!(
+            Jwl::new(3.7e11, 3.2e9, 4.15, 0.95, 0.3, f64::INFINITY).unwrap_err().parameter,
+            "reference_density_kg_m3"
+        );
     }
 }

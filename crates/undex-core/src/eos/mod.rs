@@ -65,8 +65,7 @@ pub trait EquationOfState {
     /// Adiabatic sound speed squared c² = ∂p/∂ρ|_u + (p/ρ²) ∂p/∂u|_ρ [m²/s²].
     fn sound_speed_squared(&self, density: f64, specific_energy: f64) -> f64 {
         let p = self.pressure(density, specific_energy);
-        self.dp_ddensity(density, specific_energy)
-            + p / (density * density) * self.dp_denergy(density, specific_energy)
+        self.dp_ddensity(density, specific_energy) + p / (density * density) * self.dp_denergy(density, specific_energy)
     }
 }
 

@@ -130,7 +130,9 @@ mod tests {
         let h = 0.37;
         let k = CubicSpline;
         let n = 2000;
-        let one_d = 2.0 * (simpson(|r| Kernel::<1>::value(&k, r, h), 0.0, h, n) + simpson(|r| Kernel::<1>::value(&k, r, h), h, 2.0 * h, n));
+        let one_d = 2.0
+            * (simpson(|r| Kernel::<1>::value(&k, r, h), 0.0, h, n)
+                + simpson(|r| Kernel::<1>::value(&k, r, h), h, 2.0 * h, n));
         let two_d = simpson(|r| 2.0 * PI * r * Kernel::<2>::value(&k, r, h), 0.0, h, n)
             + simpson(|r| 2.0 * PI * r * Kernel::<2>::value(&k, r, h), h, 2.0 * h, n);
         let three_d = simpson(|r| 4.0 * PI * r * r * Kernel::<3>::value(&k, r, h), 0.0, h, n)

@@ -23,7 +23,14 @@ pub struct NeighbourLists {
 impl NeighbourLists {
     /// Find the neighbours of set entries `offset .. offset + n` with `search` (already
     /// updated for `x`, `h`). Neighbours are stored in the order the search visits them.
-    pub fn build<const D: usize, S: NeighbourSearch<D>>(&mut self, search: &S, x: &[[f64; D]], h: &[f64], offset: usize, n: usize) {
+    pub fn build<const D: usize, S: NeighbourSearch<D>>(
+        &mut self,
+        search: &S,
+        x: &[[f64; D]],
+        h: &[f64],
+        offset: usize,
+        n: usize,
+    ) {
         self.offset = offset;
         self.counts.clear();
         self.counts.resize(n, 0);

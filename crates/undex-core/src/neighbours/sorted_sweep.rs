@@ -128,7 +128,12 @@ impl NeighbourSearch<1> for SortedSweep {
         let n = x.len();
         self.half_support = 0.5 * support_factor;
         let hs = self.half_support;
-        for v in [&mut self.prefix_max_pair, &mut self.suffix_min_pair, &mut self.prefix_max_point, &mut self.suffix_min_point] {
+        for v in [
+            &mut self.prefix_max_pair,
+            &mut self.suffix_min_pair,
+            &mut self.prefix_max_point,
+            &mut self.suffix_min_point,
+        ] {
             v.clear();
             v.resize(n, 0.0);
         }
@@ -274,7 +279,11 @@ mod tests {
             for t in [0.1, 0.5, 0.9] {
                 for start in 0..n {
                     assert_eq!(lo.first_below(start, t), (start..n).find(|&k| v[k] < t), "n={n} start={start} t={t}");
-                    assert_eq!(hi.last_above(start, t), (0..=start).rev().find(|&k| v[k] > t), "n={n} end={start} t={t}");
+                    assert_eq!(
+                        hi.last_above(start, t),
+                        (0..=start).rev().find(|&k| v[k] > t),
+                        "n={n} end={start} t={t}"
+                    );
                 }
             }
         }

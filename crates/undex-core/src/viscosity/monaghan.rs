@@ -43,7 +43,14 @@ impl MonaghanViscosity {
 
     /// The same with 1/ρ̄_ij given (shared with other pair terms).
     #[inline(always)]
-    pub fn term_with_inverse_density(&self, v_dot_x: f64, r2: f64, h_ij: f64, c_mean: f64, inv_rho_mean: f64) -> ViscousTerm {
+    pub fn term_with_inverse_density(
+        &self,
+        v_dot_x: f64,
+        r2: f64,
+        h_ij: f64,
+        c_mean: f64,
+        inv_rho_mean: f64,
+    ) -> ViscousTerm {
         if v_dot_x >= 0.0 {
             return ViscousTerm { pi: 0.0, mu_abs: 0.0 };
         }

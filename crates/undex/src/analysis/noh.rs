@@ -52,21 +52,12 @@ pub fn ideal_gas_gamma(case: &Case) -> Result<f64, String> {
 /// outermost region.
 pub fn exact_solution(case: &Case) -> Result<Noh, String> {
     let gamma = ideal_gas_gamma(case)?;
-    let outer = case
-        .spec
-        .regions
-        .iter()
-        .max_by(|a, b| a.x_max_m.total_cmp(&b.x_max_m))
-        .ok_or("the case has no region")?;
-    let rho0 = outer
-        .density_kg_m3
-        .ok_or("the Noh analysis needs region density_kg_m3")?;
+    let outer =
+        case.spec.regions.iter().max_by(|a, b| a.x_max_m.total_cmp(&b.x_max_m)).ok_or("the case has no region")?;
+    let rho0 = outer.density_kg_m3.ok_or("the Noh analysis needs region density_kg_m3")?;
     let u0 = -outer.velocity_m_s;
     if u0.is_nan() || u0 <= 0.0 {
-        return Err(format!(
-            "the Noh problem needs an inflow (velocity_m_s < 0), got {}",
-            outer.velocity_m_s
-        ));
+        return Err(format!("the Noh problem needs an inflow (velocity_m_s < 0), got {}", outer.velocity_m_s));
     }
     Noh::new(3, gamma, rho0, u0)
 }
@@ -164,13 +155,7 @@ fn measure(p: &Profile, exact: &Noh, initial_outer_radius: f64, u0: f64) -> Valu
 
 pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, String> {
     let exact = exact_solution(case)?;
-    let u0 = -case
-        .spec
-        .regions
-        .iter()
-        .max_by(|a, b| a.x_max_m.total_cmp(&b.x_max_m))
-        .unwrap()
-        .velocity_m_s;
+    let u0 = -case.spec.regions.iter().max_by(|a, b| a.x_max_m.total_cmp(&b.x_max_m)).unwrap().velocity_m_s;
     let outer_radius = case.extent.1;
     let mut per_time = Vec::new();
     for (t, path) in &record.profiles {
@@ -180,17 +165,9 @@ pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, Str
         let p = read_profile(&dir.join(path), *t)?;
         per_time.push(measure(&p, &exact, outer_radius, u0));
     }
-    let last = per_time
-        .last()
-        .cloned()
-        .ok_or("no profile after t = 0 was written")?;
+    let last = per_time.last().cloned().ok_or("no profile after t = 0 was written")?;
     let post = exact.post_shock_state();
-    let p0 = case
-        .spec
-        .regions
-        .iter()
-        .filter_map(|r| r.pressure_pa)
-        .fold(0.0, f64::max);
+    let p0 = case.spec.regions.iter().filter_map(|r| r.pressure_pa).fold(0.0, f64::max);
     Ok(json!({
         "reference": "exact Noh (1987) solution, spherical (nu = 3)",
         "gamma": ideal_gas_gamma(case)?,

@@ -21,16 +21,9 @@ pub struct Profile {
 pub fn read_profile(path: &Path, time: f64) -> Result<Profile, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut lines = text.lines();
-    let header: Vec<&str> = lines
-        .next()
-        .ok_or_else(|| format!("{}: empty file", path.display()))?
-        .split(',')
-        .collect();
+    let header: Vec<&str> = lines.next().ok_or_else(|| format!("{}: empty file", path.display()))?.split(',').collect();
     let col = |name: &str| {
-        header
-            .iter()
-            .position(|h| *h == name)
-            .ok_or_else(|| format!("{}: no column {name}", path.display()))
+        header.iter().position(|h| *h == name).ok_or_else(|| format!("{}: no column {name}", path.display()))
     };
     let (ix, ir, iv, ip, iu, ih, ib, im) = (
         col("x_m")?,
@@ -42,10 +35,7 @@ pub fn read_profile(path: &Path, time: f64) -> Result<Profile, String> {
         col("burn_fraction")?,
         col("material")?,
     );
-    let mut p = Profile {
-        time,
-        ..Default::default()
-    };
+    let mut p = Profile { time, ..Default::default() };
     for (k, line) in lines.enumerate() {
         let f: Vec<&str> = line.split(',').collect();
         let num = |i: usize| -> Result<f64, String> {

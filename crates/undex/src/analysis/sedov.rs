@@ -35,15 +35,9 @@ pub fn exact_solution(case: &Case) -> Result<Sedov, String> {
         .as_ref()
         .and_then(|a| a.blast_energy_j)
         .ok_or("the Sedov analysis needs analysis.blast_energy_j")?;
-    let outer = case
-        .spec
-        .regions
-        .iter()
-        .max_by(|a, b| a.x_max_m.total_cmp(&b.x_max_m))
-        .ok_or("the case has no region")?;
-    let rho0 = outer
-        .density_kg_m3
-        .ok_or("the Sedov analysis needs region density_kg_m3")?;
+    let outer =
+        case.spec.regions.iter().max_by(|a, b| a.x_max_m.total_cmp(&b.x_max_m)).ok_or("the case has no region")?;
+    let rho0 = outer.density_kg_m3.ok_or("the Sedov analysis needs region density_kg_m3")?;
     Sedov::new(3, gamma, e, rho0)
 }
 
@@ -97,12 +91,7 @@ fn measure(p: &Profile, exact: &Sedov, rho0: f64) -> Value {
 
 pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, String> {
     let exact = exact_solution(case)?;
-    let e = case
-        .spec
-        .analysis
-        .as_ref()
-        .and_then(|a| a.blast_energy_j)
-        .unwrap_or(f64::NAN);
+    let e = case.spec.analysis.as_ref().and_then(|a| a.blast_energy_j).unwrap_or(f64::NAN);
     let rho0 = case
         .spec
         .regions
@@ -110,11 +99,7 @@ pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, Str
         .max_by(|a, b| a.x_max_m.total_cmp(&b.x_max_m))
         .and_then(|r| r.density_kg_m3)
         .unwrap_or(f64::NAN);
-    let deposited: f64 = case
-        .particles
-        .iter()
-        .map(|p| p.mass * p.specific_energy)
-        .sum();
+    let deposited: f64 = case.particles.iter().map(|p| p.mass * p.specific_energy).sum();
     let mut per_time = Vec::new();
     for (t, path) in &record.profiles {
         if *t <= 0.0 {
@@ -123,10 +108,7 @@ pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, Str
         let p = read_profile(&dir.join(path), *t)?;
         per_time.push(measure(&p, &exact, rho0));
     }
-    let last = per_time
-        .last()
-        .cloned()
-        .ok_or("no profile after t = 0 was written")?;
+    let last = per_time.last().cloned().ok_or("no profile after t = 0 was written")?;
     Ok(json!({
         "reference": "exact Sedov-Taylor self-similar solution, spherical (nu = 3)",
         "gamma": exact.gamma(),

@@ -35,24 +35,15 @@ pub fn explosive(case: &Case) -> Result<(Jwl, Explosive), String> {
 /// symmetry plane there).
 pub fn taylor_wave(case: &Case) -> Result<TaylorWave, String> {
     let (jwl, ex) = explosive(case)?;
-    let end = if case.boundaries.is_empty() {
-        TaylorEnd::FreeEnd
-    } else {
-        TaylorEnd::RigidWall
-    };
+    let end = if case.boundaries.is_empty() { TaylorEnd::FreeEnd } else { TaylorEnd::RigidWall };
     TaylorWave::new(&jwl, ex.specific_energy, end)
 }
 
 /// Front position: the largest x where p reaches half the profile's peak pressure
 /// (linear interpolation between particles), and that peak.
 pub fn front(p: &Profile, material: &str) -> Option<(f64, f64)> {
-    let idx: Vec<usize> = (0..p.x.len())
-        .filter(|&i| p.material[i] == material)
-        .collect();
-    let peak = idx
-        .iter()
-        .map(|&i| p.pressure[i])
-        .fold(f64::NEG_INFINITY, f64::max);
+    let idx: Vec<usize> = (0..p.x.len()).filter(|&i| p.material[i] == material).collect();
+    let peak = idx.iter().map(|&i| p.pressure[i]).fold(f64::NEG_INFINITY, f64::max);
     if !(peak > 0.0) {
         return None;
     }
@@ -70,48 +61,27 @@ pub fn front(p: &Profile, material: &str) -> Option<(f64, f64)> {
 /// ∫ρ dx over the particles of a material (trapezoid between particle positions, plus
 /// half a spacing at each end).
 fn density_integral(p: &Profile, material: &str) -> f64 {
-    let idx: Vec<usize> = (0..p.x.len())
-        .filter(|&i| p.material[i] == material)
-        .collect();
+    let idx: Vec<usize> = (0..p.x.len()).filter(|&i| p.material[i] == material).collect();
     let mut s = 0.0;
     for w in idx.windows(2) {
         s += 0.5 * (p.density[w[0]] + p.density[w[1]]) * (p.x[w[1]] - p.x[w[0]]);
     }
     if idx.len() >= 2 {
         let (f, l) = (idx[0], idx[idx.len() - 1]);
-        s += p.density[f] * 0.5 * (p.x[idx[1]] - p.x[f])
-            + p.density[l] * 0.5 * (p.x[l] - p.x[idx[idx.len() - 2]]);
+        s += p.density[f] * 0.5 * (p.x[idx[1]] - p.x[f]) + p.density[l] * 0.5 * (p.x[l] - p.x[idx[idx.len() - 2]]);
     }
     s
 }
 
 pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, String> {
     let (jwl, ex) = explosive(case)?;
-    let he = case
-        .materials
-        .iter()
-        .find(|m| m.explosive.is_some())
-        .map(|m| m.name.clone())
-        .unwrap_or_default();
-    let region = case
-        .spec
-        .regions
-        .iter()
-        .find(|r| r.material == he)
-        .ok_or("no explosive region")?;
+    let he = case.materials.iter().find(|m| m.explosive.is_some()).map(|m| m.name.clone()).unwrap_or_default();
+    let region = case.spec.regions.iter().find(|r| r.material == he).ok_or("no explosive region")?;
     let length = region.x_max_m - region.x_min_m;
     let x0 = region.x_min_m;
-    let model = case
-        .spec
-        .detonation
-        .as_ref()
-        .map(|d| d.model)
-        .ok_or("no detonation")?;
-    let profiles: Vec<Profile> = record
-        .profiles
-        .iter()
-        .map(|(t, path)| read_profile(&dir.join(path), *t))
-        .collect::<Result<_, _>>()?;
+    let model = case.spec.detonation.as_ref().map(|d| d.model).ok_or("no detonation")?;
+    let profiles: Vec<Profile> =
+        record.profiles.iter().map(|(t, path)| read_profile(&dir.join(path), *t)).collect::<Result<_, _>>()?;
     let first = profiles.first().ok_or("no profiles")?;
     let last = profiles.last().ok_or("no profiles")?;
     let n = first.material.iter().filter(|m| **m == he).count();
@@ -124,15 +94,8 @@ pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, Str
         "relative_error": (density_integral(last, &he) - ex.density * length) / (ex.density * length),
     });
     if model == DetonationKind::Artificial {
-        let p0 = first
-            .pressure
-            .iter()
-            .zip(&first.material)
-            .filter(|(_, m)| **m == he)
-            .map(|(p, _)| *p);
-        let (pmin, pmax) = p0.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
-            (a.min(p), b.max(p))
-        });
+        let p0 = first.pressure.iter().zip(&first.material).filter(|(_, m)| **m == he).map(|(p, _)| *p);
+        let (pmin, pmax) = p0.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p), b.max(p)));
         let vmax = first.velocity.iter().map(|v| v.abs()).fold(0.0, f64::max);
         use undex_core::eos::EquationOfState;
         return Ok(json!({
@@ -154,8 +117,7 @@ pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, Str
         if p.time == 0.0 {
             continue;
         }
-        let (xf, peak) =
-            front(p, &he).ok_or_else(|| format!("no detonation front at t = {} s", p.time))?;
+        let (xf, peak) = front(p, &he).ok_or_else(|| format!("no detonation front at t = {} s", p.time))?;
         let expected = x0 + d * p.time;
         fronts.push(json!({
             "time_s": p.time,

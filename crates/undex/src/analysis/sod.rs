@@ -29,16 +29,9 @@ pub fn exact_solution(case: &Case) -> Result<(IdealGasRiemann, f64), String> {
             (None, Some(u)) => (gamma - 1.0) * rho * u,
             _ => return Err("region pressure missing".into()),
         };
-        Ok(GasState {
-            density: rho,
-            velocity: r.velocity_m_s,
-            pressure: p,
-        })
+        Ok(GasState { density: rho, velocity: r.velocity_m_s, pressure: p })
     };
-    Ok((
-        IdealGasRiemann::new(state(0)?, state(1)?, gamma)?,
-        regions[0].x_max_m,
-    ))
+    Ok((IdealGasRiemann::new(state(0)?, state(1)?, gamma)?, regions[0].x_max_m))
 }
 
 /// L1 density error: mean over particles of |ρ − ρ_exact(x, t)|.

@@ -13,19 +13,13 @@ use std::path::Path;
 use undex_core::eos::{Eos, EquationOfState};
 use undex_core::gauge_analysis::analyse_pulse;
 use undex_core::reference::riemann_general::{solve_riemann, Side};
-use undex_core::reference::underwater_empirical::{
-    cole, cole_validity, penney_dasgupta_peak_pressure,
-};
+use undex_core::reference::underwater_empirical::{cole, cole_validity, penney_dasgupta_peak_pressure};
 
 /// Water's reference density [kg/m³] and sound speed [m/s] from its EOS.
 fn water_impedance(case: &Case) -> Result<(f64, f64, Eos), String> {
     for m in &case.materials {
         if let Eos::WaterPolynomial(w) = &m.eos {
-            return Ok((
-                w.rho0,
-                m.eos.sound_speed_squared(w.rho0, 0.0).sqrt(),
-                m.eos.clone(),
-            ));
+            return Ok((w.rho0, m.eos.sound_speed_squared(w.rho0, 0.0).sqrt(), m.eos.clone()));
         }
     }
     Err("the case has no water".into())
@@ -35,25 +29,12 @@ fn water_impedance(case: &Case) -> Result<(f64, f64, Eos), String> {
 pub fn charge(case: &Case) -> Result<(f64, Option<f64>), String> {
     let (_, ex) = super::slab::explosive(case)?;
     let spec = case.spec.analysis.as_ref();
-    let he = case
-        .materials
-        .iter()
-        .find(|m| m.explosive.is_some())
-        .map(|m| m.name.clone())
-        .unwrap_or_default();
-    let region = case
-        .spec
-        .regions
-        .iter()
-        .find(|r| r.material == he)
-        .ok_or("no explosive region")?;
-    let a = spec
-        .and_then(|s| s.charge_size_m)
-        .unwrap_or(region.x_max_m - region.x_min_m);
+    let he = case.materials.iter().find(|m| m.explosive.is_some()).map(|m| m.name.clone()).unwrap_or_default();
+    let region = case.spec.regions.iter().find(|r| r.material == he).ok_or("no explosive region")?;
+    let a = spec.and_then(|s| s.charge_size_m).unwrap_or(region.x_max_m - region.x_min_m);
     let w = match case.geometry() {
         GeometryKind::Spherical => Some(
-            spec.and_then(|s| s.charge_mass_kg)
-                .unwrap_or(4.0 / 3.0 * std::f64::consts::PI * a.powi(3) * ex.density),
+            spec.and_then(|s| s.charge_mass_kg).unwrap_or(4.0 / 3.0 * std::f64::consts::PI * a.powi(3) * ex.density),
         ),
         GeometryKind::Planar => None,
     };
@@ -61,23 +42,11 @@ pub fn charge(case: &Case) -> Result<(f64, Option<f64>), String> {
 }
 
 /// The exact interface Riemann problem of the artificial model.
-pub fn interface_riemann(
-    case: &Case,
-) -> Result<undex_core::reference::riemann_general::RiemannSolution, String> {
+pub fn interface_riemann(case: &Case) -> Result<undex_core::reference::riemann_general::RiemannSolution, String> {
     let (jwl, ex) = super::slab::explosive(case)?;
     let (rho_w, _, water) = water_impedance(case)?;
-    let left = Side {
-        eos: Eos::Jwl(jwl),
-        density: ex.density,
-        velocity: 0.0,
-        specific_energy: ex.specific_energy,
-    };
-    let right = Side {
-        eos: water,
-        density: rho_w,
-        velocity: 0.0,
-        specific_energy: 0.0,
-    };
+    let left = Side { eos: Eos::Jwl(jwl), density: ex.density, velocity: 0.0, specific_energy: ex.specific_energy };
+    let right = Side { eos: water, density: rho_w, velocity: 0.0, specific_energy: 0.0 };
     solve_riemann(&left, &right)
 }
 
@@ -92,19 +61,12 @@ pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, Str
     let _ = dir;
     let (rho_w, c_w, _) = water_impedance(case)?;
     let (a, w) = charge(case)?;
-    let model = case
-        .spec
-        .detonation
-        .as_ref()
-        .map(|d| d.model)
-        .ok_or("no detonation")?;
+    let model = case.spec.detonation.as_ref().map(|d| d.model).ok_or("no detonation")?;
     let mut gauges = Vec::new();
     let t_end = record.gauge_time.last().copied().unwrap_or(0.0);
     for (k, g) in case.gauges.iter().enumerate() {
         // R/a to 4 significant digits (as the gauges are named).
-        let r_over_a = format!("{:.3e}", g.position / a)
-            .parse::<f64>()
-            .unwrap_or(g.position / a);
+        let r_over_a = format!("{:.3e}", g.position / a).parse::<f64>().unwrap_or(g.position / a);
         // A gauge counts as reached when its pulse has peaked before the record ends
         // (the last 2 % of the record excluded); otherwise its numbers are null.
         let pulse = analyse_pulse(&record.gauge_time, &record.gauge_pressure[k], rho_w, c_w)

@@ -124,10 +124,7 @@ fn cell_widths(region: &RegionSpec, length: f64) -> Vec<f64> {
         let n = (length / s).round().max(1.0) as usize;
         return vec![length / n as f64; n];
     }
-    let g = region
-        .grading
-        .as_ref()
-        .expect("checked: one spacing rule is given");
+    let g = region.grading.as_ref().expect("checked: one spacing rule is given");
     let mut widths = Vec::new();
     let mut sum = 0.0;
     let mut w = g.first_spacing_m;
@@ -167,11 +164,7 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
         return Err(ck.err("case.name", "must not be empty"));
     }
     if spec.case.name.starts_with('.')
-        || !spec
-            .case
-            .name
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || "_-.".contains(c))
+        || !spec.case.name.chars().all(|c| c.is_ascii_alphanumeric() || "_-.".contains(c))
     {
         return Err(ck.err(
             "case.name",
@@ -196,10 +189,7 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
         let field = format!("time.output_times_s[{i}]");
         ck.non_negative(&field, t)?;
         if t > end * (1.0 + 1e-12) {
-            return Err(ck.err(
-                &field,
-                format!("{t} s is after the end time time.end_s = {end} s"),
-            ));
+            return Err(ck.err(&field, format!("{t} s is after the end time time.end_s = {end} s")));
         }
         output_times.push(t.min(end));
     }
@@ -208,10 +198,7 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
         if end / dt > 1e5 {
             return Err(ck.err(
                 "time.output_interval_s",
-                format!(
-                    "{dt} s gives {:.0} outputs; at most 100000 are allowed",
-                    end / dt
-                ),
+                format!("{dt} s gives {:.0} outputs; at most 100000 are allowed", end / dt),
             ));
         }
         let mut k = 1.0;
@@ -235,19 +222,16 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
         smoothing_length: match s.smoothing_length {
             SmoothingLengthKind::Variable => SmoothingLengthLaw::Density,
             SmoothingLengthKind::Constant => SmoothingLengthLaw::Constant,
-            SmoothingLengthKind::VariableNotBelowInitial => {
-                SmoothingLengthLaw::DensityNotBelowInitial
-            }
+            SmoothingLengthKind::VariableNotBelowInitial => SmoothingLengthLaw::DensityNotBelowInitial,
         },
         max_h_factor: match s.max_h_factor {
             None => None,
             Some(f) => {
                 ck.positive("scheme.max_h_factor", f)?;
                 if f < 1.0 {
-                    return Err(ck.err(
-                        "scheme.max_h_factor",
-                        format!("must be >= 1 (a multiple of the initial h), got {f}"),
-                    ));
+                    return Err(
+                        ck.err("scheme.max_h_factor", format!("must be >= 1 (a multiple of the initial h), got {f}"))
+                    );
                 }
                 Some(f)
             }
@@ -275,28 +259,22 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
         },
         conduction: match s.conduction.model {
             ConductionModel::None => None,
-            ConductionModel::Price2008 => Some(PriceConductivity {
-                alpha_u: ck.non_negative("scheme.conduction.alpha_u", s.conduction.alpha_u)?,
-            }),
+            ConductionModel::Price2008 => {
+                Some(PriceConductivity { alpha_u: ck.non_negative("scheme.conduction.alpha_u", s.conduction.alpha_u)? })
+            }
         },
         min_time_step: ck.positive("scheme.min_time_step_s", s.min_time_step_s)?,
     };
     if scheme.cfl > 1.0 {
         return Err(ck.err(
             "scheme.cfl",
-            format!(
-                "{} is above 1; the leapfrog is unstable there (the seed uses 0.3)",
-                scheme.cfl
-            ),
+            format!("{} is above 1; the leapfrog is unstable there (the seed uses 0.3)", scheme.cfl),
         ));
     }
 
     // --- regions and materials
     if spec.regions.is_empty() {
-        return Err(ck.err(
-            "region",
-            "the case has no [[region]]: at least one is needed",
-        ));
+        return Err(ck.err("region", "the case has no [[region]]: at least one is needed"));
     }
     let mut materials: Vec<Material> = Vec::new();
     let mut region_material = Vec::new();
@@ -312,18 +290,10 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
                         Some(Err(e)) => return Err(ck.err(&field, e)),
                         None => {
                             let mut known: Vec<String> = spec.materials.keys().cloned().collect();
-                            known.extend(
-                                crate::materials::library_names()
-                                    .iter()
-                                    .map(|s| s.to_string()),
-                            );
+                            known.extend(crate::materials::library_names().iter().map(|s| s.to_string()));
                             return Err(ck.err(
                                 &field,
-                                format!(
-                                    "unknown material \"{}\"; known materials: {}",
-                                    r.material,
-                                    known.join(", ")
-                                ),
+                                format!("unknown material \"{}\"; known materials: {}", r.material, known.join(", ")),
                             ));
                         }
                     },
@@ -355,23 +325,15 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
         if r.x_max_m <= r.x_min_m {
             return Err(ck.err(
                 &f("x_max_m"),
-                format!(
-                    "must be greater than x_min_m ({} <= {}): the region is empty",
-                    r.x_max_m, r.x_min_m
-                ),
+                format!("must be greater than x_min_m ({} <= {}): the region is empty", r.x_max_m, r.x_min_m),
             ));
         }
         if spherical && r.x_min_m < 0.0 {
-            return Err(ck.err(
-                &f("x_min_m"),
-                format!(
-                    "is a radius in spherical geometry and must be >= 0, got {}",
-                    r.x_min_m
-                ),
-            ));
+            return Err(
+                ck.err(&f("x_min_m"), format!("is a radius in spherical geometry and must be >= 0, got {}", r.x_min_m))
+            );
         }
-        let rules =
-            r.particles.is_some() as u8 + r.spacing_m.is_some() as u8 + r.grading.is_some() as u8;
+        let rules = r.particles.is_some() as u8 + r.spacing_m.is_some() as u8 + r.grading.is_some() as u8;
         if rules != 1 {
             return Err(ck.err(
                 &format!("region[{i}]"),
@@ -380,10 +342,9 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
         }
         let length = r.x_max_m - r.x_min_m;
         if !length.is_finite() {
-            return Err(ck.err(
-                &format!("region[{i}]"),
-                format!("its length x_max_m − x_min_m is not finite ({length})"),
-            ));
+            return Err(
+                ck.err(&format!("region[{i}]"), format!("its length x_max_m − x_min_m is not finite ({length})"))
+            );
         }
         let n = if let Some(n) = r.particles {
             if n == 0 {
@@ -401,10 +362,7 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
             if g.growth < 1.0 {
                 return Err(ck.err(
                     &f("grading.growth"),
-                    format!(
-                        "must be >= 1 (spacing grows away from the `from` end), got {}",
-                        g.growth
-                    ),
+                    format!("must be >= 1 (spacing grows away from the `from` end), got {}", g.growth),
                 ));
             }
             if g.max_spacing_m < g.first_spacing_m {
@@ -423,10 +381,7 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
             ck.finite(&f("specific_energy_j_kg"), u)?;
         }
         if r.pressure_pa.is_some() && r.specific_energy_j_kg.is_some() {
-            return Err(ck.err(
-                &f("pressure_pa"),
-                "give pressure_pa or specific_energy_j_kg, not both",
-            ));
+            return Err(ck.err(&f("pressure_pa"), "give pressure_pa or specific_energy_j_kg, not both"));
         }
         ck.finite(&f("velocity_m_s"), r.velocity_m_s)?;
     }
@@ -458,14 +413,8 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
         }
     }
     let extent = (
-        spec.regions
-            .iter()
-            .map(|r| r.x_min_m)
-            .fold(f64::INFINITY, f64::min),
-        spec.regions
-            .iter()
-            .map(|r| r.x_max_m)
-            .fold(f64::NEG_INFINITY, f64::max),
+        spec.regions.iter().map(|r| r.x_min_m).fold(f64::INFINITY, f64::min),
+        spec.regions.iter().map(|r| r.x_max_m).fold(f64::NEG_INFINITY, f64::max),
     );
 
     // --- particles
@@ -479,10 +428,7 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
             None => {
                 return Err(ck.err(
                     &f("density_kg_m3"),
-                    format!(
-                        "is required: material \"{}\" has no reference density",
-                        mat.name
-                    ),
+                    format!("is required: material \"{}\" has no reference density", mat.name),
                 ))
             }
         };
@@ -492,24 +438,25 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
                 let p0 = mat.eos.pressure(density, 0.0);
                 let dpdu = mat.eos.dp_denergy(density, 0.0);
                 if dpdu == 0.0 {
-                    return Err(ck.err(&f("pressure_pa"), "cannot be converted to an energy for this material; give specific_energy_j_kg"));
+                    return Err(ck.err(
+                        &f("pressure_pa"),
+                        "cannot be converted to an energy for this material; give specific_energy_j_kg",
+                    ));
                 }
                 (p - p0) / dpdu
             }
             (None, None, Some(ex)) => ex.specific_energy,
             (None, None, None) => match &mat.eos {
                 undex_core::eos::Eos::WaterPolynomial(w) => w.specific_energy(density, 0.0),
-                _ => return Err(ck.err(
-                    &format!("region[{i}]"),
-                    "give pressure_pa or specific_energy_j_kg (the material has no default state)",
-                )),
+                _ => {
+                    return Err(ck.err(
+                        &format!("region[{i}]"),
+                        "give pressure_pa or specific_energy_j_kg (the material has no default state)",
+                    ))
+                }
             },
         };
-        let state_field = if r.pressure_pa.is_some() {
-            f("pressure_pa")
-        } else {
-            f("specific_energy_j_kg")
-        };
+        let state_field = if r.pressure_pa.is_some() { f("pressure_pa") } else { f("specific_energy_j_kg") };
         let c2 = mat.eos.sound_speed_squared(density, specific_energy);
         if !specific_energy.is_finite() {
             return Err(ck.err(
@@ -537,11 +484,7 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
             // a uniform set is within 0.1 % of ρ down to the centre, while the exact
             // volume (4π/3)(r₁³ − r₀³) makes the innermost particle 10 % too heavy. The
             // total differs from the exact mass by 1/(4 N²) relative.
-            let mass = if spherical {
-                density * 4.0 * std::f64::consts::PI * centre * centre * w
-            } else {
-                density * w
-            };
+            let mass = if spherical { density * 4.0 * std::f64::consts::PI * centre * centre * w } else { density * w };
             if !(mass.is_finite() && mass > 0.0 && centre.is_finite()) {
                 return Err(ck.err(&format!("region[{i}]"), format!("a particle at x = {centre} m gets mass {mass}: not a positive finite number (region too large or density too small)")));
             }
@@ -571,24 +514,16 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
             return Err(ck.err(&f("side"), "two boundaries on the same side"));
         }
         seen[side] = true;
-        let end = if b.side == Side::Min {
-            extent.0
-        } else {
-            extent.1
-        };
+        let end = if b.side == Side::Min { extent.0 } else { extent.1 };
         let pos = ck.finite(&f("position_m"), b.position_m.unwrap_or(end))?;
         let inside = match b.side {
             Side::Min => pos > extent.0 + 1e-12 * span,
             Side::Max => pos < extent.1 - 1e-12 * span,
         };
         if inside {
-            return Err(ck.err(
-                &f("position_m"),
-                format!(
-                    "{pos} m is inside the particle set [{}, {}] m",
-                    extent.0, extent.1
-                ),
-            ));
+            return Err(
+                ck.err(&f("position_m"), format!("{pos} m is inside the particle set [{}, {}] m", extent.0, extent.1))
+            );
         }
         match b.kind {
             BoundaryKind::Symmetry | BoundaryKind::Free if spherical && b.side == Side::Min => {
@@ -619,16 +554,10 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
     if lo > extent.0 || hi < extent.1 {
         return Err(ck.err(
             "domain",
-            format!(
-                "the domain [{lo}, {hi}] m does not contain the particles [{}, {}] m",
-                extent.0, extent.1
-            ),
+            format!("the domain [{lo}, {hi}] m does not contain the particles [{}, {}] m", extent.0, extent.1),
         ));
     }
-    let bounds = Bounds {
-        min: [lo],
-        max: [hi],
-    };
+    let bounds = Bounds { min: [lo], max: [hi] };
 
     // --- gauges
     let mut gauges = Vec::new();
@@ -636,13 +565,7 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
         let f = format!("gauge[{i}].position_m");
         let x = ck.finite(&f, g.position_m)?;
         if x < extent.0 || x > extent.1 {
-            return Err(ck.err(
-                &f,
-                format!(
-                    "{x} m is outside the material [{}, {}] m",
-                    extent.0, extent.1
-                ),
-            ));
+            return Err(ck.err(&f, format!("{x} m is outside the material [{}, {}] m", extent.0, extent.1)));
         }
         if g.name.trim().is_empty() {
             return Err(ck.err(&format!("gauge[{i}].name"), "must not be empty"));
@@ -650,32 +573,27 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
         if let Some(k) = gauges.iter().position(|o: &Gauge| o.name == g.name) {
             return Err(ck.err(
                 &format!("gauge[{i}].name"),
-                format!(
-                    "\"{}\" is already the name of gauge[{k}]; gauge names must be unique",
-                    g.name
-                ),
+                format!("\"{}\" is already the name of gauge[{k}]; gauge names must be unique", g.name),
             ));
         }
-        gauges.push(Gauge {
-            name: g.name.clone(),
-            position: x,
-        });
+        gauges.push(Gauge { name: g.name.clone(), position: x });
     }
     if let Some(dt) = spec.output.gauge_interval_s {
         ck.non_negative("output.gauge_interval_s", dt)?;
     }
 
     // --- detonation
-    let explosive_region = spec.regions.iter().position(|r| {
-        materials[materials.iter().position(|m| m.name == r.material).unwrap()]
-            .explosive
-            .is_some()
-    });
+    let explosive_region = spec
+        .regions
+        .iter()
+        .position(|r| materials[materials.iter().position(|m| m.name == r.material).unwrap()].explosive.is_some());
     let detonation = match (&spec.detonation, explosive_region) {
         (None, Some(i)) => {
             return Err(ck.err(
                 "detonation",
-                format!("a [detonation] section is required: region[{i}] is an explosive (model = \"real\" or \"artificial\")"),
+                format!(
+                "a [detonation] section is required: region[{i}] is an explosive (model = \"real\" or \"artificial\")"
+            ),
             ))
         }
         (Some(_), None) => return Err(ck.err("detonation", "the case has no explosive region to detonate")),
@@ -694,13 +612,18 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
                 DetonationKind::Artificial => Detonation::Artificial,
                 DetonationKind::Real => {
                     if d.initiation.is_empty() {
-                        return Err(ck.err("detonation.initiation", "the real model needs at least one [[detonation.initiation]]"));
+                        return Err(ck.err(
+                            "detonation.initiation",
+                            "the real model needs at least one [[detonation.initiation]]",
+                        ));
                     }
                     let mut initiation = Vec::new();
                     let (he_lo, he_hi) = spec
                         .regions
                         .iter()
-                        .filter(|r| materials.iter().find(|m| m.name == r.material).is_some_and(|m| m.explosive.is_some()))
+                        .filter(|r| {
+                            materials.iter().find(|m| m.name == r.material).is_some_and(|m| m.explosive.is_some())
+                        })
                         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), r| (a.min(r.x_min_m), b.max(r.x_max_m)));
                     for (i, g) in d.initiation.iter().enumerate() {
                         let field = format!("detonation.initiation[{i}].position_m");
@@ -730,10 +653,7 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
         if !FIGURES.contains(&f.as_str()) {
             return Err(ck.err(
                 &format!("output.figures[{i}]"),
-                format!(
-                    "unknown figure set \"{f}\"; allowed: {}",
-                    FIGURES.join(", ")
-                ),
+                format!("unknown figure set \"{f}\"; allowed: {}", FIGURES.join(", ")),
             ));
         }
     }
@@ -782,22 +702,13 @@ mod tests {
             velocity_m_s: 0.0,
             particles: None,
             spacing_m: None,
-            grading: Some(GradingSpec {
-                first_spacing_m: 1e-3,
-                growth: 1.02,
-                max_spacing_m: 0.05,
-                from: Side::Min,
-            }),
+            grading: Some(GradingSpec { first_spacing_m: 1e-3, growth: 1.02, max_spacing_m: 0.05, from: Side::Min }),
         };
         let w = cell_widths(&r, 10.0);
         let sum: f64 = w.iter().sum();
         assert!((sum - 10.0).abs() < 1e-9);
         assert!(w.windows(2).all(|p| p[1] >= p[0] * (1.0 - 1e-12)));
         let est = graded_count(r.grading.as_ref().unwrap(), 10.0);
-        assert!(
-            (est - w.len() as f64).abs() <= 2.0,
-            "estimate {est} vs {}",
-            w.len()
-        );
+        assert!((est - w.len() as f64).abs() <= 2.0, "estimate {est} vs {}", w.len());
     }
 }

@@ -16,12 +16,7 @@ pub struct InputError {
 
 impl InputError {
     pub fn new(file: &Path, field: Option<&str>, message: impl Into<String>) -> Self {
-        InputError {
-            file: file.to_path_buf(),
-            field: field.map(str::to_string),
-            line: None,
-            message: message.into(),
-        }
+        InputError { file: file.to_path_buf(), field: field.map(str::to_string), line: None, message: message.into() }
     }
 }
 
@@ -43,11 +38,7 @@ impl std::error::Error for InputError {}
 
 /// 1-based line of byte offset `pos` in `text`.
 pub fn line_of(text: &str, pos: usize) -> usize {
-    text[..pos.min(text.len())]
-        .bytes()
-        .filter(|&b| b == b'\n')
-        .count()
-        + 1
+    text[..pos.min(text.len())].bytes().filter(|&b| b == b'\n').count() + 1
 }
 
 /// Line of the key at a dotted path (`region[1].x_max_m`, or `region.1.x_max_m`) in a

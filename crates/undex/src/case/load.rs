@@ -13,16 +13,8 @@ pub fn read_case_text(path: &Path, overrides: &[String]) -> Result<(String, Case
 }
 
 /// Parse case text (from a file at `path`, for messages) with overrides.
-pub fn parse_case_text(
-    path: &Path,
-    text: &str,
-    overrides: &[String],
-) -> Result<(String, CaseFile), InputError> {
-    let effective = if overrides.is_empty() {
-        text.to_string()
-    } else {
-        apply_overrides(path, text, overrides)?
-    };
+pub fn parse_case_text(path: &Path, text: &str, overrides: &[String]) -> Result<(String, CaseFile), InputError> {
+    let effective = if overrides.is_empty() { text.to_string() } else { apply_overrides(path, text, overrides)? };
     match toml::from_str::<CaseFile>(&effective) {
         Ok(case) => Ok((effective, case)),
         Err(e) => {
@@ -46,11 +38,7 @@ pub fn parse_case_text(
 /// arrays of tables are indexed from 0 (`region[1].particles=320` or
 /// `region.1.particles=320`). Values are TOML values; anything that does not parse as
 /// one is taken as a string (`detonation.model=artificial`).
-pub fn apply_overrides(
-    path: &Path,
-    text: &str,
-    overrides: &[String],
-) -> Result<String, InputError> {
+pub fn apply_overrides(path: &Path, text: &str, overrides: &[String]) -> Result<String, InputError> {
     let mut doc = text.parse::<toml_edit::DocumentMut>().map_err(|e| {
         let mut err = InputError::new(path, None, e.message().trim().to_string());
         err.line = e.span().map(|s| line_of(text, s.start));
@@ -58,16 +46,12 @@ pub fn apply_overrides(
     })?;
     for o in overrides {
         let bad = |msg: String| InputError::new(path, None, format!("--set {o}: {msg}"));
-        let (key, value) = o
-            .split_once('=')
-            .ok_or_else(|| bad("expected key=value".to_string()))?;
+        let (key, value) = o.split_once('=').ok_or_else(|| bad("expected key=value".to_string()))?;
         let (key, value) = (key.trim(), value.trim());
         if key.is_empty() {
             return Err(bad("empty key".to_string()));
         }
-        let value: toml_edit::Value = value
-            .parse()
-            .unwrap_or_else(|_| toml_edit::Value::from(value));
+        let value: toml_edit::Value = value.parse().unwrap_or_else(|_| toml_edit::Value::from(value));
         let parts = split_path(key);
         if parts.is_empty() {
             return Err(bad("empty key".to_string()));
@@ -96,23 +80,17 @@ pub fn apply_overrides(
                     .as_array_of_tables_mut()
                     .ok_or_else(|| bad(format!("`{k}` is not an array of tables ([[{k}]])")))?;
                 let n = len.unwrap_or(0);
-                let t = arr.get_mut(idx).ok_or_else(|| {
-                    bad(format!(
-                        "`{k}` has {n} entries; index {idx} is out of range"
-                    ))
-                })?;
+                let t = arr
+                    .get_mut(idx)
+                    .ok_or_else(|| bad(format!("`{k}` has {n} entries; index {idx} is out of range")))?;
                 table = t;
                 i += 2;
                 if i == parts.len() {
-                    return Err(bad(
-                        "a whole table cannot be replaced; set one of its keys".to_string()
-                    ));
+                    return Err(bad("a whole table cannot be replaced; set one of its keys".to_string()));
                 }
                 continue;
             }
-            table = item
-                .as_table_like_mut()
-                .ok_or_else(|| bad(format!("`{k}` is a value, not a table")))?;
+            table = item.as_table_like_mut().ok_or_else(|| bad(format!("`{k}` is a value, not a table")))?;
             i += 1;
         }
     }
@@ -135,11 +113,7 @@ mod tests {
         let out = apply_overrides(
             Path::new("t.toml"),
             text,
-            &[
-                "detonation.model=artificial".into(),
-                "region[1].x=5".into(),
-                "time.end_s=1e-6".into(),
-            ],
+            &["detonation.model=artificial".into(), "region[1].x=5".into(), "time.end_s=1e-6".into()],
         )
         .unwrap();
         let v: toml::Table = toml::from_str(&out).unwrap();
@@ -178,20 +152,14 @@ fn explain(field: Option<&str>, message: &str) -> String {
     let last = field.and_then(|f| f.rsplit('.').next()).unwrap_or("");
     let last = last.split('[').next().unwrap_or(last);
     if message.contains("wanted string or table") {
-        let allowed = ENUMS
-            .iter()
-            .find(|(k, _)| *k == last)
-            .map(|(_, v)| *v)
-            .unwrap_or("see docs/case-files.md");
+        let allowed = ENUMS.iter().find(|(k, _)| *k == last).map(|(_, v)| *v).unwrap_or("see docs/case-files.md");
         return format!("expected a quoted string; allowed: {allowed}");
     }
     if message.contains("invalid type: map, expected a sequence") {
         return format!("expected an array of tables: write [[{last}]] (double brackets) for each entry, not [{last}]");
     }
     if message.contains("as i128, expected u64") || message.contains("expected u64") {
-        return format!(
-            "{message} (a whole number from 0 to 18446744073709551615 is allowed here)"
-        );
+        return format!("{message} (a whole number from 0 to 18446744073709551615 is allowed here)");
     }
     message.to_string()
 }
@@ -223,11 +191,7 @@ fn path_on_line(text: &str, line: usize) -> Option<String> {
             if key.is_empty() || key.starts_with('[') || key.starts_with('#') {
                 return (!table.is_empty()).then_some(table);
             }
-            return Some(if table.is_empty() {
-                key.to_string()
-            } else {
-                format!("{table}.{key}")
-            });
+            return Some(if table.is_empty() { key.to_string() } else { format!("{table}.{key}") });
         }
     }
     None
@@ -250,11 +214,7 @@ fn walk(t: &dyn toml_edit::TableLike, prefix: &str, pos: usize, best: &mut Optio
         let Some((key, item)) = t.get_key_value(k) else {
             continue;
         };
-        let path = if prefix.is_empty() {
-            k.to_string()
-        } else {
-            format!("{prefix}.{k}")
-        };
+        let path = if prefix.is_empty() { k.to_string() } else { format!("{prefix}.{k}") };
         if holds(key.span(), pos) {
             *best = Some(path.clone());
         }

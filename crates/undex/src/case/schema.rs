@@ -228,10 +228,7 @@ pub struct ConductionSpec {
 
 impl Default for ConductionSpec {
     fn default() -> Self {
-        ConductionSpec {
-            model: default_conduction_model(),
-            alpha_u: default_alpha_u(),
-        }
+        ConductionSpec { model: default_conduction_model(), alpha_u: default_alpha_u() }
     }
 }
 
@@ -442,12 +439,7 @@ pub struct OutputSpec {
 
 impl Default for OutputSpec {
     fn default() -> Self {
-        OutputSpec {
-            profiles: true,
-            snapshots: true,
-            gauge_interval_s: None,
-            figures: Vec::new(),
-        }
+        OutputSpec { profiles: true, snapshots: true, gauge_interval_s: None, figures: Vec::new() }
     }
 }
 

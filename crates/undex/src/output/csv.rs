@@ -34,10 +34,7 @@ pub struct ProfileRow<'a> {
 }
 
 /// Write a profile (rows in the order given; callers pass them sorted by position).
-pub fn write_profile<'a>(
-    w: &mut dyn Write,
-    rows: impl Iterator<Item = ProfileRow<'a>>,
-) -> io::Result<()> {
+pub fn write_profile<'a>(w: &mut dyn Write, rows: impl Iterator<Item = ProfileRow<'a>>) -> io::Result<()> {
     writeln!(w, "{}", PROFILE_COLUMNS.join(","))?;
     for r in rows {
         writeln!(
@@ -95,14 +92,7 @@ mod tests {
     fn numbers_round_trip_exactly() {
         let mut out = Vec::new();
         let v = 0.1 + 0.2;
-        write_gauges(
-            &mut out,
-            &["g".into()],
-            &[0.0, 1e-7],
-            &[vec![v, -3.5e9]],
-            0.0,
-        )
-        .unwrap();
+        write_gauges(&mut out, &["g".into()], &[0.0, 1e-7], &[vec![v, -3.5e9]], 0.0).unwrap();
         let text = String::from_utf8(out).unwrap();
         let line = text.lines().nth(1).unwrap();
         let parsed: f64 = line.split(',').nth(1).unwrap().parse().unwrap();
@@ -116,10 +106,7 @@ mod tests {
         let t: Vec<f64> = (0..10).map(|k| k as f64).collect();
         write_gauges(&mut out, &["a".into()], &t, &[t.clone()], 4.0).unwrap();
         let rows: Vec<&str> = std::str::from_utf8(&out).unwrap().lines().skip(1).collect();
-        let times: Vec<f64> = rows
-            .iter()
-            .map(|r| r.split(',').next().unwrap().parse().unwrap())
-            .collect();
+        let times: Vec<f64> = rows.iter().map(|r| r.split(',').next().unwrap().parse().unwrap()).collect();
         assert_eq!(times, vec![0.0, 4.0, 8.0, 9.0]);
     }
 }

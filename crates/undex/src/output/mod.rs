@@ -15,10 +15,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
 }
 
 /// Write to `path` atomically through a buffered writer.
-pub fn write_atomic_with(
-    path: &Path,
-    f: impl FnOnce(&mut dyn Write) -> io::Result<()>,
-) -> io::Result<()> {
+pub fn write_atomic_with(path: &Path, f: impl FnOnce(&mut dyn Write) -> io::Result<()>) -> io::Result<()> {
     let dir = path.parent().unwrap_or(Path::new("."));
     let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("out");
     let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
@@ -43,10 +40,7 @@ pub fn prepare_output_dir(dir: &Path, force: bool) -> Result<PathBuf, String> {
         if !dir.is_dir() {
             return Err(format!("{} exists and is not a directory", dir.display()));
         }
-        let non_empty = fs::read_dir(dir)
-            .map_err(|e| format!("{}: {e}", dir.display()))?
-            .next()
-            .is_some();
+        let non_empty = fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))?.next().is_some();
         if non_empty {
             if !force {
                 return Err(format!(
@@ -72,10 +66,7 @@ mod tests {
         let p = d.join("a.txt");
         write_atomic(&p, b"hello").unwrap();
         assert_eq!(fs::read(&p).unwrap(), b"hello");
-        let names: Vec<_> = fs::read_dir(&d)
-            .unwrap()
-            .map(|e| e.unwrap().file_name())
-            .collect();
+        let names: Vec<_> = fs::read_dir(&d).unwrap().map(|e| e.unwrap().file_name()).collect();
         assert_eq!(names.len(), 1, "{names:?}");
         fs::remove_dir_all(&d).unwrap();
     }
@@ -87,10 +78,7 @@ mod tests {
         fs::write(d.join("keep.txt"), b"x").unwrap();
         let e = prepare_output_dir(&d, false).unwrap_err();
         assert!(e.contains("--force"), "{e}");
-        assert!(
-            d.join("keep.txt").exists(),
-            "nothing is removed without --force"
-        );
+        assert!(d.join("keep.txt").exists(), "nothing is removed without --force");
         prepare_output_dir(&d, true).unwrap();
         assert!(!d.join("keep.txt").exists());
         fs::remove_dir_all(&d).unwrap();

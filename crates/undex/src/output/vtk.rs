@@ -73,19 +73,12 @@ impl Values<'_> {
 /// hold exactly `points.len()` values. An empty point set gives a valid file
 /// with zero points. On invalid input an error of kind
 /// [`io::ErrorKind::InvalidInput`] is returned and nothing is written.
-pub fn write_vtp<W: Write>(
-    mut out: W,
-    points: &[[f64; 3]],
-    data: &[PointData<'_>],
-) -> io::Result<()> {
+pub fn write_vtp<W: Write>(mut out: W, points: &[[f64; 3]], data: &[PointData<'_>]) -> io::Result<()> {
     let n = points.len();
     for (i, pd) in data.iter().enumerate() {
         check_name(pd.name, "point data array name")?;
         if data[..i].iter().any(|other| other.name == pd.name) {
-            return Err(invalid(format!(
-                "duplicate point data array name {:?}",
-                pd.name
-            )));
+            return Err(invalid(format!("duplicate point data array name {:?}", pd.name)));
         }
         if pd.values.len() != n {
             return Err(invalid(format!(
@@ -99,9 +92,7 @@ pub fn write_vtp<W: Write>(
 
     let mut head = String::with_capacity(512);
     head.push_str("<?xml version=\"1.0\"?>\n");
-    head.push_str(
-        "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n",
-    );
+    head.push_str("<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n");
     head.push_str("  <PolyData>\n");
     let _ = writeln!(
         head,
@@ -130,10 +121,7 @@ pub fn write_vtp<W: Write>(
 
     out.write_all(b"      <Points>\n")?;
     let mut enc = open_array(&mut out, "Float64", "Points", 3, n)?;
-    points
-        .iter()
-        .flatten()
-        .for_each(|x| enc.push(&x.to_le_bytes()));
+    points.iter().flatten().for_each(|x| enc.push(&x.to_le_bytes()));
     enc.finish()?;
     out.write_all(b"\n        </DataArray>\n      </Points>\n")?;
 
@@ -203,9 +191,7 @@ fn check_name(name: &str, what: &str) -> io::Result<()> {
         return Err(invalid(format!("{what} is empty")));
     }
     if name.chars().any(char::is_control) {
-        return Err(invalid(format!(
-            "{what} {name:?} contains control characters"
-        )));
+        return Err(invalid(format!("{what} {name:?} contains control characters")));
     }
     Ok(())
 }
@@ -243,11 +229,7 @@ fn open_array<'w, W: Write>(
         .checked_mul(ncomp as u64)
         .and_then(|v| v.checked_mul(size))
         .ok_or_else(|| invalid(format!("array {escaped_name} is too large")))?;
-    let comps = if ncomp == 1 {
-        String::new()
-    } else {
-        format!(" NumberOfComponents=\"{ncomp}\"")
-    };
+    let comps = if ncomp == 1 { String::new() } else { format!(" NumberOfComponents=\"{ncomp}\"") };
     let tag = format!("        <DataArray type=\"{ty}\" Name=\"{escaped_name}\"{comps} format=\"binary\">\n          ");
     out.write_all(tag.as_bytes())?;
     let mut enc = B64::new(out);
@@ -272,12 +254,7 @@ struct B64<'w, W: Write> {
 
 impl<'w, W: Write> B64<'w, W> {
     fn new(out: &'w mut W) -> Self {
-        B64 {
-            out,
-            raw: Vec::with_capacity(RAW_CHUNK + 8),
-            enc: Vec::with_capacity(RAW_CHUNK / 3 * 4 + 4),
-            err: None,
-        }
+        B64 { out, raw: Vec::with_capacity(RAW_CHUNK + 8), enc: Vec::with_capacity(RAW_CHUNK / 3 * 4 + 4), err: None }
     }
 
     fn push(&mut self, bytes: &[u8]) {
@@ -330,12 +307,7 @@ fn encode_into(raw: &[u8], enc: &mut Vec<u8>) {
     match *chunks.remainder() {
         [b0] => {
             let v = u32::from(b0) << 16;
-            enc.extend_from_slice(&[
-                a[(v >> 18) as usize & 63],
-                a[(v >> 12) as usize & 63],
-                b'=',
-                b'=',
-            ]);
+            enc.extend_from_slice(&[a[(v >> 18) as usize & 63], a[(v >> 12) as usize & 63], b'=', b'=']);
         }
         [b0, b1] => {
             let v = (u32::from(b0) << 16) | (u32::from(b1) << 8);
@@ -423,19 +395,13 @@ mod tests {
     }
 
     fn f64s(b: &[u8]) -> Vec<f64> {
-        b.chunks_exact(8)
-            .map(|c| f64::from_le_bytes(c.try_into().unwrap()))
-            .collect()
+        b.chunks_exact(8).map(|c| f64::from_le_bytes(c.try_into().unwrap())).collect()
     }
     fn i32s(b: &[u8]) -> Vec<i32> {
-        b.chunks_exact(4)
-            .map(|c| i32::from_le_bytes(c.try_into().unwrap()))
-            .collect()
+        b.chunks_exact(4).map(|c| i32::from_le_bytes(c.try_into().unwrap())).collect()
     }
     fn i64s(b: &[u8]) -> Vec<i64> {
-        b.chunks_exact(8)
-            .map(|c| i64::from_le_bytes(c.try_into().unwrap()))
-            .collect()
+        b.chunks_exact(8).map(|c| i64::from_le_bytes(c.try_into().unwrap())).collect()
     }
 
     fn vtp(points: &[[f64; 3]], data: &[PointData<'_>]) -> String {
@@ -468,27 +434,14 @@ mod tests {
     fn vtp_round_trips_values_exactly() {
         let points = [[0.0, -1.5, 2.25], [1e-300, f64::MAX, -0.0], [0.1, 0.2, 0.3]];
         let rho = [1000.0, 999.999_999_999, f64::MIN_POSITIVE];
-        let vel = [
-            [1.0, 2.0, 3.0],
-            [-4.5, 5e-17, 6e22],
-            [7.0, 8.0, std::f64::consts::PI],
-        ];
+        let vel = [[1.0, 2.0, 3.0], [-4.5, 5e-17, 6e22], [7.0, 8.0, std::f64::consts::PI]];
         let ids = [0, -7, i32::MAX];
         let doc = vtp(
             &points,
             &[
-                PointData {
-                    name: "rho",
-                    values: Values::Scalar(&rho),
-                },
-                PointData {
-                    name: "velocity",
-                    values: Values::Vector3(&vel),
-                },
-                PointData {
-                    name: "material <id> & \"kind\"",
-                    values: Values::Int(&ids),
-                },
+                PointData { name: "rho", values: Values::Scalar(&rho) },
+                PointData { name: "velocity", values: Values::Vector3(&vel) },
+                PointData { name: "material <id> & \"kind\"", values: Values::Int(&ids) },
             ],
         );
         assert!(doc.starts_with("<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">"));
@@ -499,14 +452,7 @@ mod tests {
         let names: Vec<&str> = a.iter().map(|x| x.name.as_str()).collect();
         assert_eq!(
             names,
-            [
-                "rho",
-                "velocity",
-                "material &lt;id&gt; &amp; &quot;kind&quot;",
-                "Points",
-                "connectivity",
-                "offsets"
-            ]
+            ["rho", "velocity", "material &lt;id&gt; &amp; &quot;kind&quot;", "Points", "connectivity", "offsets"]
         );
         assert_eq!((a[0].ty.as_str(), a[0].ncomp), ("Float64", 1));
         assert_eq!((a[1].ty.as_str(), a[1].ncomp), ("Float64", 3));
@@ -528,19 +474,9 @@ mod tests {
         // Enough values to span several encoder chunks, with a length that is
         // not a multiple of 3 bytes once the 8-byte header is added.
         let n: usize = 20_001;
-        let points: Vec<[f64; 3]> = (0..n)
-            .map(|i| [i as f64, (i as f64).sqrt(), -(i as f64) / 7.0])
-            .collect();
-        let ids: Vec<i32> = (0..n as i32)
-            .map(|i| i.wrapping_mul(2_654_435_761_u32 as i32))
-            .collect();
-        let doc = vtp(
-            &points,
-            &[PointData {
-                name: "id",
-                values: Values::Int(&ids),
-            }],
-        );
+        let points: Vec<[f64; 3]> = (0..n).map(|i| [i as f64, (i as f64).sqrt(), -(i as f64) / 7.0]).collect();
+        let ids: Vec<i32> = (0..n as i32).map(|i| i.wrapping_mul(2_654_435_761_u32 as i32)).collect();
+        let doc = vtp(&points, &[PointData { name: "id", values: Values::Int(&ids) }]);
         let a = arrays(&doc);
         assert_eq!(i32s(&a[0].bytes), ids);
         let want: Vec<u64> = points.as_flattened().iter().map(|x| x.to_bits()).collect();
@@ -555,40 +491,18 @@ mod tests {
         let doc = vtp(&[[nan, f64::INFINITY, f64::NEG_INFINITY]], &[]);
         let a = arrays(&doc);
         let got: Vec<u64> = f64s(&a[0].bytes).iter().map(|x| x.to_bits()).collect();
-        assert_eq!(
-            got,
-            [
-                nan.to_bits(),
-                f64::INFINITY.to_bits(),
-                f64::NEG_INFINITY.to_bits()
-            ]
-        );
+        assert_eq!(got, [nan.to_bits(), f64::INFINITY.to_bits(), f64::NEG_INFINITY.to_bits()]);
     }
 
     #[test]
     fn length_mismatch_is_invalid_input_and_writes_nothing() {
         let points = [[0.0; 3]; 3];
-        for values in [
-            Values::Scalar(&[1.0, 2.0]),
-            Values::Vector3(&[[0.0; 3]; 4]),
-            Values::Int(&[]),
-        ] {
+        for values in [Values::Scalar(&[1.0, 2.0]), Values::Vector3(&[[0.0; 3]; 4]), Values::Int(&[])] {
             let mut buf = Vec::new();
-            let err = write_vtp(
-                &mut buf,
-                &points,
-                &[PointData {
-                    name: "pressure",
-                    values,
-                }],
-            )
-            .unwrap_err();
+            let err = write_vtp(&mut buf, &points, &[PointData { name: "pressure", values }]).unwrap_err();
             assert_eq!(err.kind(), io::ErrorKind::InvalidInput);
             let msg = err.to_string();
-            assert!(
-                msg.contains("\"pressure\"") && msg.contains("3 points"),
-                "{msg}"
-            );
+            assert!(msg.contains("\"pressure\"") && msg.contains("3 points"), "{msg}");
             assert!(buf.is_empty());
         }
     }
@@ -598,24 +512,9 @@ mod tests {
         let p = [[0.0; 3]];
         let v = Values::Scalar(&[1.0]);
         for data in [
-            vec![PointData {
-                name: "",
-                values: v,
-            }],
-            vec![PointData {
-                name: "a\nb",
-                values: v,
-            }],
-            vec![
-                PointData {
-                    name: "rho",
-                    values: v,
-                },
-                PointData {
-                    name: "rho",
-                    values: v,
-                },
-            ],
+            vec![PointData { name: "", values: v }],
+            vec![PointData { name: "a\nb", values: v }],
+            vec![PointData { name: "rho", values: v }, PointData { name: "rho", values: v }],
         ] {
             let mut buf = Vec::new();
             let err = write_vtp(&mut buf, &p, &data).unwrap_err();
@@ -628,14 +527,8 @@ mod tests {
     fn output_is_deterministic() {
         let points = [[1.0, 2.0, 3.0], [4.0, 5.0, 6.0]];
         let data = [
-            PointData {
-                name: "m",
-                values: Values::Scalar(&[0.5, 0.25]),
-            },
-            PointData {
-                name: "v",
-                values: Values::Vector3(&[[1.0; 3], [2.0; 3]]),
-            },
+            PointData { name: "m", values: Values::Scalar(&[0.5, 0.25]) },
+            PointData { name: "v", values: Values::Vector3(&[[1.0; 3], [2.0; 3]]) },
         ];
         assert_eq!(vtp(&points, &data), vtp(&points, &data));
         let entries = [(0.0, "a.vtp"), (1e-6, "b.vtp")];
@@ -650,18 +543,9 @@ mod tests {
         let doc = vtp(
             &[],
             &[
-                PointData {
-                    name: "rho",
-                    values: Values::Scalar(&[]),
-                },
-                PointData {
-                    name: "v",
-                    values: Values::Vector3(&[]),
-                },
-                PointData {
-                    name: "id",
-                    values: Values::Int(&[]),
-                },
+                PointData { name: "rho", values: Values::Scalar(&[]) },
+                PointData { name: "v", values: Values::Vector3(&[]) },
+                PointData { name: "id", values: Values::Int(&[]) },
             ],
         );
         assert!(doc.contains("<Piece NumberOfPoints=\"0\" NumberOfVerts=\"0\""));
@@ -669,53 +553,24 @@ mod tests {
         assert_eq!(a.len(), 6);
         assert!(a.iter().all(|x| x.bytes.is_empty()));
         // Balanced tags.
-        for t in [
-            "VTKFile",
-            "PolyData",
-            "Piece",
-            "PointData",
-            "Points",
-            "Verts",
-        ] {
-            assert_eq!(
-                doc.matches(&format!("<{t}>")).count() + doc.matches(&format!("<{t} ")).count(),
-                1,
-                "{t}"
-            );
+        for t in ["VTKFile", "PolyData", "Piece", "PointData", "Points", "Verts"] {
+            assert_eq!(doc.matches(&format!("<{t}>")).count() + doc.matches(&format!("<{t} ")).count(), 1, "{t}");
             assert_eq!(doc.matches(&format!("</{t}>")).count(), 1, "{t}");
         }
     }
 
     #[test]
     fn pvd_lists_entries_with_round_trip_times() {
-        let times = [
-            0.0,
-            1e-7,
-            2.5e-6,
-            0.1,
-            1.0 / 3.0,
-            12345.678,
-            6.02e23,
-            -1.5e-300,
-        ];
-        let names: Vec<String> = (0..times.len())
-            .map(|i| format!("snap_{i:04}.vtp"))
-            .collect();
-        let mut entries: Vec<(f64, &str)> = times
-            .iter()
-            .zip(&names)
-            .map(|(&t, n)| (t, n.as_str()))
-            .collect();
+        let times = [0.0, 1e-7, 2.5e-6, 0.1, 1.0 / 3.0, 12345.678, 6.02e23, -1.5e-300];
+        let names: Vec<String> = (0..times.len()).map(|i| format!("snap_{i:04}.vtp")).collect();
+        let mut entries: Vec<(f64, &str)> = times.iter().zip(&names).map(|(&t, n)| (t, n.as_str())).collect();
         entries.push((2.0, "dir/a&b \"c\".vtp"));
         let mut buf = Vec::new();
         write_pvd(&mut buf, &entries).unwrap();
         let doc = String::from_utf8(buf).unwrap();
         assert!(doc.starts_with("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\""));
         assert!(doc.contains("<Collection>") && doc.ends_with("</Collection>\n</VTKFile>\n"));
-        let tags: Vec<&str> = doc
-            .lines()
-            .filter(|l| l.trim_start().starts_with("<DataSet "))
-            .collect();
+        let tags: Vec<&str> = doc.lines().filter(|l| l.trim_start().starts_with("<DataSet ")).collect();
         assert_eq!(tags.len(), entries.len());
         for (tag, (t, f)) in tags.iter().zip(&entries) {
             let ts = attr(tag, "timestep").unwrap();
@@ -730,12 +585,7 @@ mod tests {
 
     #[test]
     fn pvd_rejects_bad_entries_and_accepts_empty() {
-        for e in [
-            (f64::NAN, "a.vtp"),
-            (f64::INFINITY, "a.vtp"),
-            (1.0, ""),
-            (1.0, "a\tb.vtp"),
-        ] {
+        for e in [(f64::NAN, "a.vtp"), (f64::INFINITY, "a.vtp"), (1.0, ""), (1.0, "a\tb.vtp")] {
             let mut buf = Vec::new();
             let err = write_pvd(&mut buf, &[(0.0, "ok.vtp"), e]).unwrap_err();
             assert_eq!(err.kind(), io::ErrorKind::InvalidInput);
@@ -788,51 +638,27 @@ mod tests {
             let vel: Vec<[f64; 3]> = pts.iter().map(|p| [p[1], -p[0], t * 1e3]).collect();
             let mat: Vec<i32> = (0..n).map(|i| (i % 2) as i32).collect();
             let data = [
-                PointData {
-                    name: "density",
-                    values: Values::Scalar(&rho),
-                },
-                PointData {
-                    name: "velocity",
-                    values: Values::Vector3(&vel),
-                },
-                PointData {
-                    name: "material",
-                    values: Values::Int(&mat),
-                },
+                PointData { name: "density", values: Values::Scalar(&rho) },
+                PointData { name: "velocity", values: Values::Vector3(&vel) },
+                PointData { name: "material", values: Values::Int(&mat) },
             ];
-            write_vtp(
-                std::fs::File::create(dir.join("run").join(name)).unwrap(),
-                &pts,
-                &data,
-            )
-            .unwrap();
+            write_vtp(std::fs::File::create(dir.join("run").join(name)).unwrap(), &pts, &data).unwrap();
             entries.push((t, name.as_str()));
         }
-        write_pvd(
-            std::fs::File::create(dir.join("run").join("particles.pvd")).unwrap(),
-            &entries,
-        )
-        .unwrap();
+        write_pvd(std::fs::File::create(dir.join("run").join("particles.pvd")).unwrap(), &entries).unwrap();
         // Empty snapshot and an escaped array name.
         let nm = "p <Pa> & \"q\"";
         write_vtp(
             std::fs::File::create(dir.join("empty.vtp")).unwrap(),
             &[],
-            &[PointData {
-                name: nm,
-                values: Values::Scalar(&[]),
-            }],
+            &[PointData { name: nm, values: Values::Scalar(&[]) }],
         )
         .unwrap();
         // A snapshot with a NaN, which the checker must reject.
         write_vtp(
             std::fs::File::create(dir.join("nan.vtp")).unwrap(),
             &[[0.0; 3], [1.0; 3]],
-            &[PointData {
-                name: "pressure",
-                values: Values::Scalar(&[1.0, f64::NAN]),
-            }],
+            &[PointData { name: "pressure", values: Values::Scalar(&[1.0, f64::NAN]) }],
         )
         .unwrap();
     }

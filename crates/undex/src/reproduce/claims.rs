@@ -29,14 +29,7 @@ pub fn ratios(done: &[Done], study: &str) -> Vec<(f64, f64)> {
         return Vec::new();
     };
     let ga = gauges(a);
-    gauges(r)
-        .iter()
-        .filter_map(|x| {
-            ga.iter()
-                .find(|y| (y.0 - x.0).abs() < 1e-9)
-                .map(|y| (x.0, x.1 / y.1))
-        })
-        .collect()
+    gauges(r).iter().filter_map(|x| ga.iter().find(|y| (y.0 - x.0).abs() < 1e-9).map(|y| (x.0, x.1 / y.1))).collect()
 }
 
 /// Smallest R/a beyond which every gauge has |ratio − 1| < tol.
@@ -65,10 +58,7 @@ pub fn evaluate(done: &[Done]) -> Vec<Value> {
     if let Some(d) = find(done, "slab_detonation", "real") {
         let k = key(d);
         let q = k["final_peak_over_cj"].as_f64();
-        let first = k["fronts"]
-            .as_array()
-            .and_then(|f| f.first())
-            .and_then(|f| f["peak_over_cj"].as_f64());
+        let first = k["fronts"].as_array().and_then(|f| f.first()).and_then(|f| f["peak_over_cj"].as_f64());
         out.push(json!({
             "claim": "With the process of the detonation, the detonation pressure converges to the C-J pressure",
             "criterion": "front peak pressure within 5 % of p_CJ by 14 µs (4000 particles)",
@@ -82,10 +72,7 @@ pub fn evaluate(done: &[Done]) -> Vec<Value> {
     // 2. Artificial initial pressure
     if let Some(d) = find(done, "slab_detonation", "artificial") {
         let k = key(d);
-        let (lo, hi) = (
-            k["initial_pressure_min_pa"].as_f64(),
-            k["initial_pressure_max_pa"].as_f64(),
-        );
+        let (lo, hi) = (k["initial_pressure_min_pa"].as_f64(), k["initial_pressure_max_pa"].as_f64());
         out.push(json!({
             "claim": "The artificial model's initial pressure (JWL at rho/rho0 = 1) is around 8.3759e9 Pa",
             "criterion": "every charge particle within 1e-4 of 8.3759e9 Pa at t = 0, at rest",
@@ -109,16 +96,8 @@ pub fn evaluate(done: &[Done]) -> Vec<Value> {
         }
     }
     // 4. Earlier arrival at R/a = 2.5 (slab)
-    if let (Some(r), Some(a)) = (
-        find(done, "slab_in_water", "real"),
-        find(done, "slab_in_water", "artificial"),
-    ) {
-        let at = |d: &Done| {
-            gauges(d)
-                .into_iter()
-                .find(|g| (g.0 - 2.5).abs() < 1e-6)
-                .map(|g| g.2)
-        };
+    if let (Some(r), Some(a)) = (find(done, "slab_in_water", "real"), find(done, "slab_in_water", "artificial")) {
+        let at = |d: &Done| gauges(d).into_iter().find(|g| (g.0 - 2.5).abs() < 1e-6).map(|g| g.2);
         if let (Some(tr), Some(ta)) = (at(r), at(a)) {
             out.push(json!({
                 "claim": "At R/a = 2.5 the shock of the real model arrives slightly earlier than that of the artificial model (slab)",
@@ -129,10 +108,7 @@ pub fn evaluate(done: &[Done]) -> Vec<Value> {
         }
     }
     // 5. Little difference beyond 8-10 charge sizes
-    for (study, what) in [
-        ("slab_in_water", "charge lengths"),
-        ("sphere", "charge radii"),
-    ] {
+    for (study, what) in [("slab_in_water", "charge lengths"), ("sphere", "charge radii")] {
         let q = ratios(done, study);
         if q.is_empty() {
             continue;
@@ -155,16 +131,8 @@ pub fn evaluate(done: &[Done]) -> Vec<Value> {
         let g = key(d)["gauges"].as_array().cloned().unwrap_or_default();
         let cole: Vec<(f64, f64)> = g
             .iter()
-            .filter(|x| {
-                x["r_over_a"].as_f64().unwrap_or(0.0) > 10.0
-                    && x["cole_valid"].as_bool() == Some(true)
-            })
-            .filter_map(|x| {
-                Some((
-                    x["r_over_a"].as_f64()?,
-                    x["cole"]["peak_deviation"].as_f64()?,
-                ))
-            })
+            .filter(|x| x["r_over_a"].as_f64().unwrap_or(0.0) > 10.0 && x["cole_valid"].as_bool() == Some(true))
+            .filter_map(|x| Some((x["r_over_a"].as_f64()?, x["cole"]["peak_deviation"].as_f64()?)))
             .collect();
         let worst = cole.iter().map(|x| x.1.abs()).fold(0.0, f64::max);
         out.push(json!({
@@ -175,18 +143,9 @@ pub fn evaluate(done: &[Done]) -> Vec<Value> {
         }));
         let pd: Vec<(f64, f64)> = g
             .iter()
-            .filter_map(|x| {
-                Some((
-                    x["r_over_a"].as_f64()?,
-                    x["peak_over_penney_dasgupta"].as_f64()?,
-                ))
-            })
+            .filter_map(|x| Some((x["r_over_a"].as_f64()?, x["peak_over_penney_dasgupta"].as_f64()?)))
             .collect();
-        let below: Vec<String> = pd
-            .iter()
-            .filter(|x| x.1 <= 1.0)
-            .map(|x| format!("{}", x.0))
-            .collect();
+        let below: Vec<String> = pd.iter().filter(|x| x.1 <= 1.0).map(|x| format!("{}", x.0)).collect();
         out.push(json!({
             "claim": format!("The SPH peak pressure curve lies above the Penney-Dasgupta curve — {model} model"),
             "criterion": "p_m / p_PD > 1 at every gauge",

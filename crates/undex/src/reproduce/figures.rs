@@ -19,12 +19,7 @@ fn profiles(d: &Done) -> Result<Vec<Profile>, String> {
         .as_array()
         .ok_or("no profiles")?
         .iter()
-        .map(|p| {
-            read_profile(
-                &d.dir.join(p["path"].as_str().unwrap_or("")),
-                p["time_s"].as_f64().unwrap_or(0.0),
-            )
-        })
+        .map(|p| read_profile(&d.dir.join(p["path"].as_str().unwrap_or("")), p["time_s"].as_f64().unwrap_or(0.0)))
         .collect()
 }
 
@@ -38,10 +33,7 @@ fn gauge_history(d: &Done, name: &str) -> Result<Vec<(f64, f64)>, String> {
     let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().ok_or("empty gauges.csv")?.split(',').collect();
-    let col = header
-        .iter()
-        .position(|h| *h == format!("{name}_pa"))
-        .ok_or_else(|| format!("no gauge {name}"))?;
+    let col = header.iter().position(|h| *h == format!("{name}_pa")).ok_or_else(|| format!("no gauge {name}"))?;
     Ok(lines
         .filter_map(|l| {
             let f: Vec<&str> = l.split(',').collect();
@@ -53,11 +45,7 @@ fn gauge_history(d: &Done, name: &str) -> Result<Vec<(f64, f64)>, String> {
 fn peaks(d: &Done) -> Vec<(f64, f64)> {
     key(d)["gauges"]
         .as_array()
-        .map(|a| {
-            a.iter()
-                .filter_map(|g| Some((g["r_over_a"].as_f64()?, g["peak_pressure_pa"].as_f64()?)))
-                .collect()
-        })
+        .map(|a| a.iter().filter_map(|g| Some((g["r_over_a"].as_f64()?, g["peak_pressure_pa"].as_f64()?))).collect())
         .unwrap_or_default()
 }
 
@@ -73,89 +61,74 @@ pub fn draw(dir: &Path, done: &[Done]) -> Result<Vec<(String, String, String)>, 
     };
     // Figs. 1-3: the slab detonation profiles.
     if let Some(real) = find(done, "slab_detonation", "real") {
-        let profs: Vec<Profile> = profiles(real)?
-            .into_iter()
-            .filter(|p| p.time > 0.0)
-            .collect();
+        let profs: Vec<Profile> = profiles(real)?.into_iter().filter(|p| p.time > 0.0).collect();
         let n = profs.len();
-        let x1 = profs
-            .iter()
-            .flat_map(|p| p.x.iter().cloned())
-            .fold(0.0, f64::max);
+        let x1 = profs.iter().flat_map(|p| p.x.iter().cloned()).fold(0.0, f64::max);
         let panel = |y: &str, f: fn(&Profile) -> &Vec<f64>| {
             let mut p = Panel::new("x [m]", y).legend(true);
             for (k, prof) in profs.iter().enumerate() {
                 let pts = prof.x.iter().zip(f(prof)).map(|(&x, &v)| (x, v)).collect();
                 p = p.with_series(
-                    Series::line(format!("{:.0} µs", prof.time * 1e6), pts)
-                        .color(sequential_color(k, n))
-                        .width(1),
+                    Series::line(format!("{:.0} µs", prof.time * 1e6), pts).color(sequential_color(k, n)).width(1),
                 );
             }
             p
         };
-        let fig1 = Figure::new(
-            "Fig. 1: pressure along the TNT slab, real detonation model, 4000 particles",
-            1400,
-            800,
-        )
-        .with_panel(
-            panel("pressure [Pa]", |p| &p.pressure)
-                .with_series(
-                    hline("C-J pressure 2.1e10 Pa", PAPER_CJ_PRESSURE, 0.0, x1)
-                        .dashed()
-                        .color(crate::plot::Rgb(0, 0, 0)),
-                )
-                .with_series(
-                    hline(
-                        "artificial model 8.3759e9 Pa",
-                        PAPER_ARTIFICIAL_PRESSURE,
-                        0.0,
-                        x1,
+        let fig1 = Figure::new("Fig. 1: pressure along the TNT slab, real detonation model, 4000 particles", 1400, 800)
+            .with_panel(
+                panel("pressure [Pa]", |p| &p.pressure)
+                    .with_series(
+                        hline("C-J pressure 2.1e10 Pa", PAPER_CJ_PRESSURE, 0.0, x1)
+                            .dashed()
+                            .color(crate::plot::Rgb(0, 0, 0)),
                     )
-                    .dotted()
-                    .color(crate::plot::Rgb(200, 0, 0)),
-                ),
-        );
+                    .with_series(
+                        hline("artificial model 8.3759e9 Pa", PAPER_ARTIFICIAL_PRESSURE, 0.0, x1)
+                            .dotted()
+                            .color(crate::plot::Rgb(200, 0, 0)),
+                    ),
+            );
         save("fig1_pressure", "Fig. 1: pressure along the slab at 1, 2, …, 14 µs (real model); dashed: C-J pressure; dotted: the artificial model's pressure.", fig1)?;
         let rho0 = key(real)["mass"]["initial_kg_m2"].as_f64().unwrap_or(0.0) / x1.max(1e-30);
-        let fig2 = Figure::new(
-            "Fig. 2: density along the TNT slab, real detonation model",
-            1400,
-            800,
-        )
-        .with_panel(
+        let fig2 = Figure::new("Fig. 2: density along the TNT slab, real detonation model", 1400, 800).with_panel(
             panel("density [kg/m³]", |p| &p.density).with_series(
-                hline("artificial model (rho0)", rho0, 0.0, x1)
-                    .dotted()
-                    .color(crate::plot::Rgb(200, 0, 0)),
+                hline("artificial model (rho0)", rho0, 0.0, x1).dotted().color(crate::plot::Rgb(200, 0, 0)),
             ),
         );
-        save("fig2_density", "Fig. 2: density along the slab (real model); dotted: the artificial model's density ρ0.", fig2)?;
-        let fig3 = Figure::new(
-            "Fig. 3: velocity along the TNT slab, real detonation model",
-            1400,
-            800,
-        )
-        .with_panel(panel("velocity [m/s]", |p| &p.velocity));
-        save("fig3_velocity", "Fig. 3: particle velocity along the slab (real model); the artificial model starts at rest.", fig3)?;
+        save(
+            "fig2_density",
+            "Fig. 2: density along the slab (real model); dotted: the artificial model's density ρ0.",
+            fig2,
+        )?;
+        let fig3 = Figure::new("Fig. 3: velocity along the TNT slab, real detonation model", 1400, 800)
+            .with_panel(panel("velocity [m/s]", |p| &p.velocity));
+        save(
+            "fig3_velocity",
+            "Fig. 3: particle velocity along the slab (real model); the artificial model starts at rest.",
+            fig3,
+        )?;
         // Extra: the last profile over the exact Taylor wave.
-        if let (Some(last), Ok(wave)) =
-            (profs.last(), crate::analysis::slab::taylor_wave(&real.case))
-        {
+        if let (Some(last), Ok(wave)) = (profs.last(), crate::analysis::slab::taylor_wave(&real.case)) {
             let xs: Vec<f64> = (0..=2000).map(|k| x1 * k as f64 / 2000.0).collect();
             let ex: Vec<_> = xs.iter().map(|&x| wave.sample(x, last.time)).collect();
             let panel = |y: &str, sph: &Vec<f64>, f: &dyn Fn(&undex_core::reference::taylor_wave::WaveState) -> f64| {
                 Panel::new("x [m]", y)
                     .legend(true)
-                    .with_series(Series::line("SPH", last.x.iter().zip(sph).map(|(&x, &v)| (x, v)).collect()).markers().color(categorical_color(0)))
-                    .with_series(Series::line("exact CJ detonation + Taylor wave", xs.iter().zip(&ex).map(|(&x, e)| (x, f(e))).collect()).color(categorical_color(1)))
+                    .with_series(
+                        Series::line("SPH", last.x.iter().zip(sph).map(|(&x, &v)| (x, v)).collect())
+                            .markers()
+                            .color(categorical_color(0)),
+                    )
+                    .with_series(
+                        Series::line(
+                            "exact CJ detonation + Taylor wave",
+                            xs.iter().zip(&ex).map(|(&x, e)| (x, f(e))).collect(),
+                        )
+                        .color(categorical_color(1)),
+                    )
             };
             let fig = Figure::new(
-                format!(
-                    "Slab at {:.0} µs against the exact CJ detonation with its Taylor wave",
-                    last.time * 1e6
-                ),
+                format!("Slab at {:.0} µs against the exact CJ detonation with its Taylor wave", last.time * 1e6),
                 1500,
                 500,
             )
@@ -167,90 +140,45 @@ pub fn draw(dir: &Path, done: &[Done]) -> Result<Vec<(String, String, String)>, 
         }
     }
     // Fig. 4: slab peak pressures; Fig. 5: history at R/a = 2.5.
-    if let (Some(r), Some(a)) = (
-        find(done, "slab_in_water", "real"),
-        find(done, "slab_in_water", "artificial"),
-    ) {
-        let fig4 = Figure::new("Fig. 4: peak pressure in the water, TNT slab", 1100, 700)
-            .with_panel(
-                Panel::new("R/a [-]", "peak pressure [Pa]")
-                    .y_log()
-                    .legend(true)
-                    .with_series(
-                        Series::line("real detonation model", peaks(r)).color(categorical_color(0)),
-                    )
-                    .with_series(
-                        Series::line("real (gauges)", peaks(r))
-                            .markers()
-                            .color(categorical_color(0)),
-                    )
-                    .with_series(
-                        Series::line("artificial detonation model", peaks(a))
-                            .dashed()
-                            .color(categorical_color(1)),
-                    )
-                    .with_series(
-                        Series::line("artificial (gauges)", peaks(a))
-                            .markers()
-                            .color(categorical_color(1)),
-                    ),
-            );
-        save("fig4_slab_peak_pressure", "Fig. 4: peak pressure in the water against distance from the detonation end (a = 0.1 m), both models.", fig4)?;
+    if let (Some(r), Some(a)) = (find(done, "slab_in_water", "real"), find(done, "slab_in_water", "artificial")) {
+        let fig4 = Figure::new("Fig. 4: peak pressure in the water, TNT slab", 1100, 700).with_panel(
+            Panel::new("R/a [-]", "peak pressure [Pa]")
+                .y_log()
+                .legend(true)
+                .with_series(Series::line("real detonation model", peaks(r)).color(categorical_color(0)))
+                .with_series(Series::line("real (gauges)", peaks(r)).markers().color(categorical_color(0)))
+                .with_series(Series::line("artificial detonation model", peaks(a)).dashed().color(categorical_color(1)))
+                .with_series(Series::line("artificial (gauges)", peaks(a)).markers().color(categorical_color(1))),
+        );
+        save(
+            "fig4_slab_peak_pressure",
+            "Fig. 4: peak pressure in the water against distance from the detonation end (a = 0.1 m), both models.",
+            fig4,
+        )?;
         let (hr, ha) = (gauge_history(r, "R/a=2.5")?, gauge_history(a, "R/a=2.5")?);
-        let fig5 = Figure::new(
-            "Fig. 5: pressure history at R/a = 2.5 (0.25 m), TNT slab",
-            1100,
-            700,
-        )
-        .with_panel(
+        let fig5 = Figure::new("Fig. 5: pressure history at R/a = 2.5 (0.25 m), TNT slab", 1100, 700).with_panel(
             Panel::new("time [s]", "pressure [Pa]")
                 .legend(true)
                 .with_series(Series::line("real detonation model", hr).color(categorical_color(0)))
-                .with_series(
-                    Series::line("artificial detonation model", ha)
-                        .dashed()
-                        .color(categorical_color(1)),
-                ),
+                .with_series(Series::line("artificial detonation model", ha).dashed().color(categorical_color(1))),
         );
-        save(
-            "fig5_slab_history_2.5a",
-            "Fig. 5: pressure history at R/a = 2.5, both models.",
-            fig5,
-        )?;
+        save("fig5_slab_history_2.5a", "Fig. 5: pressure history at R/a = 2.5, both models.", fig5)?;
     }
     // Fig. 6: sphere, log-log with Penney-Dasgupta and Cole.
-    if let (Some(r), Some(a)) = (
-        find(done, "sphere", "real"),
-        find(done, "sphere", "artificial"),
-    ) {
+    if let (Some(r), Some(a)) = (find(done, "sphere", "real"), find(done, "sphere", "artificial")) {
         let k = key(r);
-        let (ca, w) = (
-            k["charge_size_m"].as_f64().unwrap_or(1.0),
-            k["charge_mass_kg"].as_f64().unwrap_or(137.0),
-        );
-        let ras: Vec<f64> = (0..=200)
-            .map(|i| 10f64.powf(2.0 * i as f64 / 200.0))
-            .collect();
-        let pd: Vec<(f64, f64)> = ras
-            .iter()
-            .filter_map(|&q| Some((q, penney_dasgupta_peak_pressure(w, q * ca)?)))
-            .collect();
+        let (ca, w) = (k["charge_size_m"].as_f64().unwrap_or(1.0), k["charge_mass_kg"].as_f64().unwrap_or(137.0));
+        let ras: Vec<f64> = (0..=200).map(|i| 10f64.powf(2.0 * i as f64 / 200.0)).collect();
+        let pd: Vec<(f64, f64)> =
+            ras.iter().filter_map(|&q| Some((q, penney_dasgupta_peak_pressure(w, q * ca)?))).collect();
         let mut panel = Panel::new("R/a [-]", "peak pressure [Pa]")
             .log_log()
             .legend(true)
+            .with_series(Series::line("real detonation model (SPH)", peaks(r)).color(categorical_color(0)))
             .with_series(
-                Series::line("real detonation model (SPH)", peaks(r)).color(categorical_color(0)),
+                Series::line("artificial detonation model (SPH)", peaks(a)).dashed().color(categorical_color(1)),
             )
-            .with_series(
-                Series::line("artificial detonation model (SPH)", peaks(a))
-                    .dashed()
-                    .color(categorical_color(1)),
-            )
-            .with_series(
-                Series::line("Penney-Dasgupta (as in the seed)", pd)
-                    .dotted()
-                    .color(categorical_color(2)),
-            );
+            .with_series(Series::line("Penney-Dasgupta (as in the seed)", pd).dotted().color(categorical_color(2)));
         if let Some((r0, r1)) = cole_valid_range(w) {
             let cole: Vec<(f64, f64)> = ras
                 .iter()
@@ -263,57 +191,32 @@ pub fn draw(dir: &Path, done: &[Done]) -> Result<Vec<(String, String, String)>, 
                     .width(3),
             );
         }
-        let fig6 = Figure::new(
-            format!("Fig. 6: peak pressure in the water, {w} kg TNT sphere"),
-            1100,
-            800,
-        )
-        .with_panel(panel);
+        let fig6 =
+            Figure::new(format!("Fig. 6: peak pressure in the water, {w} kg TNT sphere"), 1100, 800).with_panel(panel);
         save("fig6_sphere_peak_pressure", "Fig. 6: peak pressure against distance from the charge centre (a = charge radius), both models, Penney-Dasgupta and Cole's similitude curve over its validity range.", fig6)?;
     }
     // Beyond the paper: the ratio real / artificial.
     let (qs, qp) = (ratios(done, "slab_in_water"), ratios(done, "sphere"));
     if !qs.is_empty() || !qp.is_empty() {
         let max_ra = qs.iter().chain(qp.iter()).map(|x| x.0).fold(1.0, f64::max);
-        let fig = Figure::new(
-            "Peak pressure ratio, real / artificial detonation model",
-            1100,
-            700,
-        )
-        .with_panel(
+        let fig = Figure::new("Peak pressure ratio, real / artificial detonation model", 1100, 700).with_panel(
             Panel::new("R/a [-]", "p_m(real) / p_m(artificial) [-]")
                 .x_log()
                 .legend(true)
+                .with_series(Series::line("slab (a = charge length)", qs.clone()).color(categorical_color(0)))
+                .with_series(Series::line("slab gauges", qs).markers().color(categorical_color(0)))
+                .with_series(Series::line("sphere (a = charge radius)", qp.clone()).color(categorical_color(1)))
+                .with_series(Series::line("sphere gauges", qp).markers().color(categorical_color(1)))
+                .with_series(hline("±5 %", 1.05, 1.0, max_ra).dotted().color(crate::plot::Rgb(90, 90, 90)))
                 .with_series(
-                    Series::line("slab (a = charge length)", qs.clone())
-                        .color(categorical_color(0)),
-                )
-                .with_series(
-                    Series::line("slab gauges", qs)
-                        .markers()
-                        .color(categorical_color(0)),
-                )
-                .with_series(
-                    Series::line("sphere (a = charge radius)", qp.clone())
-                        .color(categorical_color(1)),
-                )
-                .with_series(
-                    Series::line("sphere gauges", qp)
-                        .markers()
-                        .color(categorical_color(1)),
-                )
-                .with_series(
-                    hline("±5 %", 1.05, 1.0, max_ra)
-                        .dotted()
-                        .color(crate::plot::Rgb(90, 90, 90)),
-                )
-                .with_series(
-                    Series::new(vec![(1.0, 0.95), (max_ra, 0.95)])
-                        .dotted()
-                        .color(crate::plot::Rgb(90, 90, 90)),
+                    Series::new(vec![(1.0, 0.95), (max_ra, 0.95)]).dotted().color(crate::plot::Rgb(90, 90, 90)),
                 ),
         );
-        save("fig_ratio_real_artificial", "Beyond the paper: ratio of the peak pressures of the two models, both geometries; dotted: ±5 %.", fig)?;
+        save(
+            "fig_ratio_real_artificial",
+            "Beyond the paper: ratio of the peak pressures of the two models, both geometries; dotted: ±5 %.",
+            fig,
+        )?;
     }
     Ok(out)
 }

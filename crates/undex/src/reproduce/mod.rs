@@ -21,10 +21,8 @@ use std::sync::Mutex;
 use std::time::Instant;
 
 /// The paper's three cases (embedded so `undex reproduce` works from any directory).
-pub const SLAB_DETONATION: &str =
-    include_str!("../../../../cases/liu2003/tnt_slab_detonation/case.toml");
-pub const SLAB_IN_WATER: &str =
-    include_str!("../../../../cases/liu2003/tnt_slab_in_water/case.toml");
+pub const SLAB_DETONATION: &str = include_str!("../../../../cases/liu2003/tnt_slab_detonation/case.toml");
+pub const SLAB_IN_WATER: &str = include_str!("../../../../cases/liu2003/tnt_slab_in_water/case.toml");
 pub const SPHERE: &str = include_str!("../../../../cases/liu2003/tnt_sphere_137kg/case.toml");
 
 /// One run of the study.
@@ -48,10 +46,7 @@ impl Job {
 /// Coarse versions of the cases for `--quick` (seconds in all; for tests and a first look).
 fn quick_overrides(study: &str) -> Vec<String> {
     match study {
-        "slab_detonation" => vec![
-            "region[0].particles=400".into(),
-            "time.output_interval_s=2e-6".into(),
-        ],
+        "slab_detonation" => vec!["region[0].particles=400".into(), "time.output_interval_s=2e-6".into()],
         "slab_in_water" => vec![
             "region[0].particles=100".into(),
             "region[1].grading.first_spacing_m=1e-3".into(),
@@ -76,16 +71,8 @@ fn quick_overrides(study: &str) -> Vec<String> {
 /// The six runs.
 pub fn jobs(quick: bool) -> Vec<Job> {
     let cases: [(&'static str, &'static str, &'static str); 3] = [
-        (
-            "slab_detonation",
-            "cases/liu2003/tnt_slab_detonation/case.toml",
-            SLAB_DETONATION,
-        ),
-        (
-            "slab_in_water",
-            "cases/liu2003/tnt_slab_in_water/case.toml",
-            SLAB_IN_WATER,
-        ),
+        ("slab_detonation", "cases/liu2003/tnt_slab_detonation/case.toml", SLAB_DETONATION),
+        ("slab_in_water", "cases/liu2003/tnt_slab_in_water/case.toml", SLAB_IN_WATER),
         ("sphere", "cases/liu2003/tnt_sphere_137kg/case.toml", SPHERE),
     ];
     let mut out = Vec::new();
@@ -102,13 +89,7 @@ pub fn jobs(quick: bool) -> Vec<Job> {
                 // vacuum, where h grows without bound and the run gets slow.
                 overrides.push("time.end_s=2e-6".into());
             }
-            out.push(Job {
-                study,
-                model,
-                case_path: path,
-                case_text: text,
-                overrides,
-            });
+            out.push(Job { study, model, case_path: path, case_text: text, overrides });
         }
     }
     out
@@ -136,9 +117,7 @@ pub fn command(
     let mut cases = Vec::new();
     for j in &all {
         let path = Path::new(j.case_path);
-        match parse_case_text(path, j.case_text, &j.overrides)
-            .and_then(|(t, f)| build_case(path, t, f))
-        {
+        match parse_case_text(path, j.case_text, &j.overrides).and_then(|(t, f)| build_case(path, t, f)) {
             Ok(c) => cases.push(c),
             Err(e) => {
                 eprintln!("error: {e}");
@@ -147,11 +126,7 @@ pub fn command(
         }
     }
     let workers = jobs_wanted
-        .unwrap_or_else(|| {
-            std::thread::available_parallelism()
-                .map(|n| n.get())
-                .unwrap_or(1)
-        })
+        .unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1))
         .clamp(1, all.len());
     let multi = MultiProgress::with_draw_target(if show_progress {
         ProgressDrawTarget::stderr_with_hz(5)
@@ -167,8 +142,7 @@ pub fn command(
     );
     overall.set_message(format!("{workers} at a time"));
     let next = AtomicUsize::new(0);
-    let results: Mutex<Vec<Option<Result<Done, String>>>> =
-        Mutex::new((0..all.len()).map(|_| None).collect());
+    let results: Mutex<Vec<Option<Result<Done, String>>>> = Mutex::new((0..all.len()).map(|_| None).collect());
     std::thread::scope(|s| {
         for _ in 0..workers {
             s.spawn(|| loop {
@@ -197,12 +171,7 @@ pub fn command(
                 })();
                 bar.finish_and_clear();
                 overall.inc(1);
-                let r = r.map(|outcome| Done {
-                    job: job.clone(),
-                    case,
-                    outcome,
-                    dir,
-                });
+                let r = r.map(|outcome| Done { job: job.clone(), case, outcome, dir });
                 results.lock().expect("results lock")[k] = Some(r);
             });
         }
@@ -222,9 +191,7 @@ pub fn command(
             }
         }
     }
-    let interrupted = done
-        .iter()
-        .find(|d| matches!(d.outcome.status, RunStatus::Interrupted(_)));
+    let interrupted = done.iter().find(|d| matches!(d.outcome.status, RunStatus::Interrupted(_)));
     if let Some(d) = interrupted {
         eprintln!(
             "undex: reproduce interrupted; {} can be continued with: undex resume {}",
@@ -235,21 +202,14 @@ pub fn command(
             return 128 + sig as i32;
         }
     }
-    let failed: Vec<&Done> = done
-        .iter()
-        .filter(|d| matches!(d.outcome.status, RunStatus::Failed(_)))
-        .collect();
+    let failed: Vec<&Done> = done.iter().filter(|d| matches!(d.outcome.status, RunStatus::Failed(_))).collect();
     let run_time = start.elapsed().as_secs_f64();
     match report::write(out, &done, quick, run_time, workers) {
         Ok(summary) => {
             print_screen_summary(&summary, out);
             if !failed.is_empty() {
                 for d in failed {
-                    eprintln!(
-                        "undex: {} failed: see {}",
-                        d.job.label(),
-                        d.dir.join("summary.json").display()
-                    );
+                    eprintln!("undex: {} failed: see {}", d.job.label(), d.dir.join("summary.json").display());
                 }
                 return crate::cli::EXIT_FAILED;
             }
@@ -283,8 +243,7 @@ fn print_screen_summary(summary: &Value, out: &Path) {
 }
 
 pub(crate) fn find<'a>(done: &'a [Done], study: &str, model: &str) -> Option<&'a Done> {
-    done.iter()
-        .find(|d| d.job.study == study && d.job.model == model)
+    done.iter().find(|d| d.job.study == study && d.job.model == model)
 }
 
 pub(crate) fn key<'a>(d: &'a Done) -> &'a Value {

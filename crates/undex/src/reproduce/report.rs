@@ -16,18 +16,11 @@ fn g(v: &Value) -> String {
 }
 
 fn pct(v: Option<f64>) -> String {
-    v.map(|x| format!("{:+.2} %", x * 100.0))
-        .unwrap_or("—".into())
+    v.map(|x| format!("{:+.2} %", x * 100.0)).unwrap_or("—".into())
 }
 
 /// Write the report and the summary; returns the summary.
-pub fn write(
-    dir: &Path,
-    done: &[Done],
-    quick: bool,
-    run_time: f64,
-    workers: usize,
-) -> Result<Value, String> {
+pub fn write(dir: &Path, done: &[Done], quick: bool, run_time: f64, workers: usize) -> Result<Value, String> {
     let figures = super::figures::draw(dir, done)?;
     let claims = evaluate(done);
     let mut md = String::new();
@@ -51,10 +44,7 @@ pub fn write(
         if quick { " **Quick mode: coarse resolutions, for a first look and for tests — not the paper's resolution.**" } else { "" }
     );
     let _ = writeln!(w, "## The paper's claims\n");
-    let _ = writeln!(
-        w,
-        "| # | claim (paper) | criterion | undex measured | verdict |\n|---|---|---|---|---|"
-    );
+    let _ = writeln!(w, "| # | claim (paper) | criterion | undex measured | verdict |\n|---|---|---|---|---|");
     for (k, c) in claims.iter().enumerate() {
         let _ = writeln!(
             w,
@@ -66,27 +56,49 @@ pub fn write(
             c["verdict"].as_str().unwrap_or("")
         );
     }
-    let disagree: Vec<&Value> = claims
-        .iter()
-        .filter(|c| c["verdict"] == "does not hold")
-        .collect();
+    let disagree: Vec<&Value> = claims.iter().filter(|c| c["verdict"] == "does not hold").collect();
     if !disagree.is_empty() {
         let _ = writeln!(w, "\nWhere undex disagrees with the paper, the numbers are in the table above and the reasons in `docs/validation.md`.");
     }
 
     // Key numbers against references
     let _ = writeln!(w, "\n## Key numbers against references\n");
-    let _ = writeln!(w, "| quantity | undex | reference | difference | source of the reference |\n|---|---|---|---|---|");
+    let _ =
+        writeln!(w, "| quantity | undex | reference | difference | source of the reference |\n|---|---|---|---|---|");
     if let Some(d) = find(done, "slab_detonation", "real") {
         let k = key(d);
         let cj = k["cj"]["pressure_pa"].as_f64();
         if let Some(f) = k["fronts"].as_array().and_then(|f| f.last()) {
             let _ = writeln!(w, "| front peak pressure at {:.0} µs [Pa] | {} | {} | {} | CJ state of the JWL set (Rayleigh line tangent to the Hugoniot) |", f["time_s"].as_f64().unwrap_or(0.0) * 1e6, g(&f["peak_pressure_pa"]), g(&k["cj"]["pressure_pa"]), pct(f["peak_pressure_pa"].as_f64().zip(cj).map(|(a, b)| a / b - 1.0)));
-            let _ = writeln!(w, "| front position at {:.0} µs [m] | {} | {} | {} m (tolerance {} m) | D·t, D = 6930 m/s |", f["time_s"].as_f64().unwrap_or(0.0) * 1e6, g(&f["front_m"]), g(&f["expected_front_m"]), g(&f["front_error_m"]), g(&k["front_tolerance_m"]));
+            let _ = writeln!(
+                w,
+                "| front position at {:.0} µs [m] | {} | {} | {} m (tolerance {} m) | D·t, D = 6930 m/s |",
+                f["time_s"].as_f64().unwrap_or(0.0) * 1e6,
+                g(&f["front_m"]),
+                g(&f["expected_front_m"]),
+                g(&f["front_error_m"]),
+                g(&k["front_tolerance_m"])
+            );
         }
-        let _ = writeln!(w, "| stagnant plateau pressure [Pa] | {} | {} | {} | Taylor wave, rigid wall (x < 0.522 D t) |", g(&k["plateau"]["sph_mean_pressure_pa"]), g(&k["plateau"]["exact_pressure_pa"]), pct(k["plateau"]["relative_error"].as_f64()));
-        let _ = writeln!(w, "| L1 relative pressure error over the slab | {} | 0 | — | exact CJ detonation + Taylor wave |", pct(k["l1_relative_pressure_error"].as_f64()));
-        let _ = writeln!(w, "| slab mass ∫ρ dx [kg/m²] | {} | {} | {} | ρ0 L (paper: equal shaded areas of Fig. 2) |", g(&k["mass"]["final_kg_m2"]), g(&k["mass"]["initial_kg_m2"]), pct(k["mass"]["relative_error"].as_f64()));
+        let _ = writeln!(
+            w,
+            "| stagnant plateau pressure [Pa] | {} | {} | {} | Taylor wave, rigid wall (x < 0.522 D t) |",
+            g(&k["plateau"]["sph_mean_pressure_pa"]),
+            g(&k["plateau"]["exact_pressure_pa"]),
+            pct(k["plateau"]["relative_error"].as_f64())
+        );
+        let _ = writeln!(
+            w,
+            "| L1 relative pressure error over the slab | {} | 0 | — | exact CJ detonation + Taylor wave |",
+            pct(k["l1_relative_pressure_error"].as_f64())
+        );
+        let _ = writeln!(
+            w,
+            "| slab mass ∫ρ dx [kg/m²] | {} | {} | {} | ρ0 L (paper: equal shaded areas of Fig. 2) |",
+            g(&k["mass"]["final_kg_m2"]),
+            g(&k["mass"]["initial_kg_m2"]),
+            pct(k["mass"]["relative_error"].as_f64())
+        );
         let _ = writeln!(
             w,
             "| total energy change (incl. E0), real slab | {} | 0 | — | energy conservation |",
@@ -95,7 +107,12 @@ pub fn write(
     }
     if let Some(d) = find(done, "slab_detonation", "artificial") {
         let k = key(d);
-        let _ = writeln!(w, "| artificial model initial pressure [Pa] | {} | 8.3759e9 | {} | seed: JWL at ρ/ρ0 = 1 |", g(&k["initial_pressure_max_pa"]), pct(k["initial_pressure_max_pa"].as_f64().map(|p| p / 8.3759e9 - 1.0)));
+        let _ = writeln!(
+            w,
+            "| artificial model initial pressure [Pa] | {} | 8.3759e9 | {} | seed: JWL at ρ/ρ0 = 1 |",
+            g(&k["initial_pressure_max_pa"]),
+            pct(k["initial_pressure_max_pa"].as_f64().map(|p| p / 8.3759e9 - 1.0))
+        );
     }
     if let Some(d) = find(done, "slab_in_water", "artificial") {
         let k = &key(d)["interface_riemann"];
@@ -104,26 +121,16 @@ pub fn write(
     for study in ["slab_in_water", "sphere"] {
         let q = ratios(done, study);
         if let Some(dist) = agreement_distance(&q, 0.05) {
-            let _ = writeln!(
-                w,
-                "| {study}: models agree within 5 % beyond R/a | {dist} | 8–10 | — | paper |"
-            );
+            let _ = writeln!(w, "| {study}: models agree within 5 % beyond R/a | {dist} | 8–10 | — | paper |");
         }
     }
 
     // Gauge tables
     for (study, title) in [
-        (
-            "slab_in_water",
-            "TNT slab in water (a = 0.1 m; R from the detonation end)",
-        ),
-        (
-            "sphere",
-            "137 kg TNT sphere in water (a = charge radius; R from the centre)",
-        ),
+        ("slab_in_water", "TNT slab in water (a = 0.1 m; R from the detonation end)"),
+        ("sphere", "137 kg TNT sphere in water (a = charge radius; R from the centre)"),
     ] {
-        let (Some(r), Some(a)) = (find(done, study, "real"), find(done, study, "artificial"))
-        else {
+        let (Some(r), Some(a)) = (find(done, study, "real"), find(done, study, "artificial")) else {
             continue;
         };
         let (gr, ga) = (
@@ -134,10 +141,7 @@ pub fn write(
         if study == "sphere" {
             let _ = writeln!(w, "| R/a | p_m real [Pa] | p_m artificial [Pa] | real/artificial | Cole [Pa] | real vs Cole | artificial vs Cole | Penney–Dasgupta [Pa] | real/PD | θ real [s] | I real [Pa·s] |\n|---|---|---|---|---|---|---|---|---|---|---|");
             for (x, y) in gr.iter().zip(&ga) {
-                let ratio = x["peak_pressure_pa"]
-                    .as_f64()
-                    .zip(y["peak_pressure_pa"].as_f64())
-                    .map(|(p, q)| p / q);
+                let ratio = x["peak_pressure_pa"].as_f64().zip(y["peak_pressure_pa"].as_f64()).map(|(p, q)| p / q);
                 let _ = writeln!(
                     w,
                     "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
@@ -149,10 +153,7 @@ pub fn write(
                     pct(x["cole"]["peak_deviation"].as_f64()),
                     pct(y["cole"]["peak_deviation"].as_f64()),
                     g(&x["penney_dasgupta_peak_pa"]),
-                    x["peak_over_penney_dasgupta"]
-                        .as_f64()
-                        .map(|q| format!("{q:.3}"))
-                        .unwrap_or("—".into()),
+                    x["peak_over_penney_dasgupta"].as_f64().map(|q| format!("{q:.3}")).unwrap_or("—".into()),
                     g(&x["decay_time_s"]),
                     g(&x["impulse_pa_s"]),
                 );
@@ -161,10 +162,7 @@ pub fn write(
         } else {
             let _ = writeln!(w, "| R/a | p_m real [Pa] | p_m artificial [Pa] | real/artificial | arrival real [s] | arrival artificial [s] | θ real [s] | I real [Pa·s] | window cut by the run's end |\n|---|---|---|---|---|---|---|---|---|");
             for (x, y) in gr.iter().zip(&ga) {
-                let ratio = x["peak_pressure_pa"]
-                    .as_f64()
-                    .zip(y["peak_pressure_pa"].as_f64())
-                    .map(|(p, q)| p / q);
+                let ratio = x["peak_pressure_pa"].as_f64().zip(y["peak_pressure_pa"].as_f64()).map(|(p, q)| p / q);
                 let _ = writeln!(
                     w,
                     "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
@@ -191,12 +189,7 @@ pub fn write(
     let mut runs = Vec::new();
     for d in done {
         let s = &d.outcome.summary;
-        let rel = d
-            .dir
-            .strip_prefix(dir)
-            .unwrap_or(&d.dir)
-            .display()
-            .to_string();
+        let rel = d.dir.strip_prefix(dir).unwrap_or(&d.dir).display().to_string();
         let _ = writeln!(
             w,
             "| {} | {} | {} | {:.2} | {:.3e} | {} | `{rel}/` |",
@@ -204,9 +197,7 @@ pub fn write(
             s["particles"],
             s["steps"],
             s["performance"]["wall_time_s"].as_f64().unwrap_or(0.0),
-            s["performance"]["particle_steps_per_s"]
-                .as_f64()
-                .unwrap_or(0.0),
+            s["performance"]["particle_steps_per_s"].as_f64().unwrap_or(0.0),
             pct(s["conservation"]["relative_energy_change"].as_f64())
         );
         runs.push(json!({
@@ -236,12 +227,7 @@ pub fn write(
             },
         },
     });
-    write_atomic(
-        &dir.join("summary.json"),
-        serde_json::to_string_pretty(&summary)
-            .expect("json")
-            .as_bytes(),
-    )
-    .map_err(|e| e.to_string())?;
+    write_atomic(&dir.join("summary.json"), serde_json::to_string_pretty(&summary).expect("json").as_bytes())
+        .map_err(|e| e.to_string())?;
     Ok(summary)
 }
