@@ -11,10 +11,11 @@ use serde_json::Value;
 /// the caller checks "status").
 fn run_case(name: &str, rel: &str, sets: &[String]) -> Value {
     let out = temp_dir(name);
-    let mut args: Vec<String> = ["run", case(rel).to_str().unwrap(), "--out", out.to_str().unwrap(), "--force", "-q", "--no-figures"]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
+    let mut args: Vec<String> =
+        ["run", case(rel).to_str().unwrap(), "--out", out.to_str().unwrap(), "--force", "-q", "--no-figures"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
     for s in sets {
         args.push("--set".into());
         args.push(s.clone());
@@ -38,7 +39,11 @@ fn completed(s: &Value, what: &str) {
 }
 
 fn noh(n: u64) -> Value {
-    let s = run_case(&format!("noh{n}"), "cases/verification/noh_spherical/case.toml", &[format!("region[0].particles={n}")]);
+    let s = run_case(
+        &format!("noh{n}"),
+        "cases/verification/noh_spherical/case.toml",
+        &[format!("region[0].particles={n}")],
+    );
     completed(&s, &format!("Noh, N = {n}"));
     s
 }
@@ -65,8 +70,11 @@ fn noh_implosion_matches_the_exact_solution() {
     let order = (l1[0] / l1[1]).log2();
     let shock = num(&b, &["key_numbers", "shock_radius_relative_error"]);
     let plateau = num(&b, &["key_numbers", "plateau_relative_error"]);
-    let de = [num(&a, &["conservation", "relative_energy_change"]), num(&b, &["conservation", "relative_energy_change"])];
-    eprintln!("Noh N = 200, 400: L1 {l1:?} (order {order:.2}), shock {shock:+.4}, plateau {plateau:+.4}, energy {de:?}");
+    let de =
+        [num(&a, &["conservation", "relative_energy_change"]), num(&b, &["conservation", "relative_energy_change"])];
+    eprintln!(
+        "Noh N = 200, 400: L1 {l1:?} (order {order:.2}), shock {shock:+.4}, plateau {plateau:+.4}, energy {de:?}"
+    );
     assert!(l1[1] <= 3.2, "L1 at N = 400: {}", l1[1]);
     assert!(order >= 0.6, "observed order {order} (L1 {l1:?})");
     assert!(shock.abs() <= 0.02, "shock radius relative error {shock}");
@@ -96,7 +104,11 @@ fn sedov(n: u64) -> Value {
         "cases/verification/sedov_spherical/case.toml",
         // A step limit (1000 steps per particle) so that a run that does not end stops:
         // at b93c3ad the N = 200 continuity run takes millions of steps without failing.
-        &[format!("region[0].particles={}", n / 50), format!("region[1].particles={}", n - n / 50), format!("time.max_steps={}", 1000 * n)],
+        &[
+            format!("region[0].particles={}", n / 50),
+            format!("region[1].particles={}", n - n / 50),
+            format!("time.max_steps={}", 1000 * n),
+        ],
     );
     completed(&s, &format!("Sedov, N = {n}"));
     s
@@ -109,13 +121,13 @@ fn sedov(n: u64) -> Value {
 /// ≥ 0.5; total energy within 2 %; deposited energy within 2 % of E (the midpoint shell
 /// masses hold 1 − 1/(4n²) of the core volume: 0.984 for n = 4 core shells).
 ///
-/// Ignored: at b93c3ad the run fails near the centre long before the end time
-/// (t ≤ 0.022 s of 0.45 s for N = 100 … 1600, continuity and summation density; see
-/// cases/verification/sedov_spherical/README.md). The tolerances are therefore NOT
-/// measured: they are provisional (what an SPH code of this order should meet at this
-/// resolution) and must be re-derived from measurements once the case runs.
+/// Ignored: the case runs (density-weighted formulation) but does not converge: energy
+/// +6 % at N = 400, −8 % at 1600 (cases/verification/sedov_spherical/README.md). The
+/// tolerances are therefore NOT measured: they are provisional (what an SPH code of this
+/// order should meet at this resolution) and must be re-derived once the spherical
+/// formulation conserves energy.
 #[test]
-#[ignore = "spherical Sedov fails near the centre at b93c3ad (README of the case)"]
+#[ignore = "spherical Sedov does not converge: energy drift of the spherical formulation (README of the case)"]
 fn sedov_blast_matches_the_exact_solution() {
     let (a, b) = (sedov(200), sedov(400));
     let l1 = [num(&a, &["key_numbers", "l1_density"]), num(&b, &["key_numbers", "l1_density"])];
