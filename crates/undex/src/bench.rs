@@ -25,6 +25,7 @@ use undex_core::particles::{InitialParticle, ParticleState};
 use undex_core::{SchemeConfig, Simulation};
 
 pub const SOD_CASE: &str = include_str!("../../../cases/verification/sod_shock_tube/case.toml");
+pub const SLAB_CASE: &str = include_str!("../../../cases/liu2003/tnt_slab_detonation/case.toml");
 
 /// Result of one benchmark run.
 #[derive(Clone, Debug)]
@@ -120,6 +121,14 @@ pub fn bench_sod(scale: u64, steps: u64) -> Result<BenchResult, String> {
     step_loop(&format!("sod N={}", case.particles.len()), &mut sim, steps)
 }
 
+/// The TNT slab detonation (4000 particles, real model: JWL products, programmed burn),
+/// for `steps` steps from ignition.
+pub fn bench_slab(steps: u64) -> Result<BenchResult, String> {
+    let case = embedded_case("cases/liu2003/tnt_slab_detonation/case.toml", SLAB_CASE, &[])?;
+    let mut sim = case_simulation_1d(&case);
+    step_loop(&format!("slab N={}", case.particles.len()), &mut sim, steps)
+}
+
 /// A 3D ideal-gas lattice of n³ particles (unit cube, ρ = 1, p = 1 plus a Gaussian
 /// bump), on the cell list.
 pub fn bench_lattice3d(n: usize, steps: u64) -> Result<BenchResult, String> {
@@ -172,6 +181,7 @@ pub fn command(which: &str, steps: Option<u64>, threads: &[usize], json: bool) -
             "sod-scaling",
             Box::new(move || (0..4).map(|k| bench_sod(1 << k, steps.unwrap_or(300))).collect::<Result<Vec<_>, _>>()),
         ),
+        ("slab", Box::new(move || Ok(vec![bench_slab(steps.unwrap_or(5000))?]))),
         ("lattice3d", Box::new(move || Ok(vec![bench_lattice3d(46, steps.unwrap_or(20))?]))),
     ];
     let known: Vec<&str> = runs.iter().map(|(n, _)| *n).collect();
