@@ -10,20 +10,7 @@ use serde_json::Value;
 /// Run a case with `--set` overrides; returns summary.json (the run may have failed:
 /// the caller checks "status").
 fn run_case(name: &str, rel: &str, sets: &[String]) -> Value {
-    let out = temp_dir(name);
-    let mut args: Vec<String> =
-        ["run", case(rel).to_str().unwrap(), "--out", out.to_str().unwrap(), "--force", "-q", "--no-figures"]
-            .iter()
-            .map(|s| s.to_string())
-            .collect();
-    for s in sets {
-        args.push("--set".into());
-        args.push(s.clone());
-    }
-    undex().args(&args).output().expect("the undex binary runs");
-    let s = summary(&out);
-    let _ = std::fs::remove_dir_all(&out);
-    s
+    run_case_summary(name, rel, sets).1
 }
 
 fn num(v: &Value, path: &[&str]) -> f64 {

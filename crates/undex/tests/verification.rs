@@ -5,20 +5,8 @@ mod common;
 use common::*;
 
 fn run_case(name: &str, rel: &str, sets: &[String]) -> serde_json::Value {
-    let out = temp_dir(name);
-    let mut args: Vec<String> =
-        ["run", case(rel).to_str().unwrap(), "--out", out.to_str().unwrap(), "--force", "-q", "--no-figures"]
-            .iter()
-            .map(|s| s.to_string())
-            .collect();
-    for s in sets {
-        args.push("--set".into());
-        args.push(s.clone());
-    }
-    let o = undex().args(&args).output().unwrap();
+    let (o, s) = run_case_summary(name, rel, sets);
     assert_ok(&o, name);
-    let s = summary(&out);
-    let _ = std::fs::remove_dir_all(&out);
     s
 }
 

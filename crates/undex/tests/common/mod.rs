@@ -36,6 +36,21 @@ pub fn summary(dir: &Path) -> serde_json::Value {
     serde_json::from_str(&text).unwrap()
 }
 
+/// Run a case quietly (no figures) with `--set` overrides into a fresh directory, and
+/// return the process output and its summary.json (the directory is removed).
+pub fn run_case_summary(name: &str, rel: &str, sets: &[String]) -> (Output, serde_json::Value) {
+    let out = temp_dir(name);
+    let mut cmd = undex();
+    cmd.arg("run").arg(case(rel)).arg("--out").arg(&out).args(["--force", "-q", "--no-figures"]);
+    for s in sets {
+        cmd.arg("--set").arg(s);
+    }
+    let o = cmd.output().expect("the undex binary runs");
+    let s = summary(&out);
+    let _ = std::fs::remove_dir_all(&out);
+    (o, s)
+}
+
 pub fn assert_ok(o: &Output, what: &str) {
     assert!(o.status.success(), "{what}: exit {:?}\nstderr:\n{}", o.status.code(), String::from_utf8_lossy(&o.stderr));
 }
