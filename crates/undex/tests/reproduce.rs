@@ -27,13 +27,13 @@ fn reproduce_quick_writes_the_report() {
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let claims = s["claims"].as_array().unwrap();
-    assert!(claims.len() >= 10, "{} claims", claims.len());
+    assert!(claims.len() >= 11, "{} claims", claims.len());
     for c in claims {
         let v = c["verdict"].as_str().unwrap();
         assert!(["holds", "does not hold"].contains(&v), "every claim is decided from a measurement: {c}");
         assert!(!c["measured"].as_str().unwrap().is_empty());
     }
-    assert_eq!(s["runs"].as_array().unwrap().len(), 6);
+    assert_eq!(s["runs"].as_array().unwrap().len(), 7, "three cases × two models, and the slab at h = 2 Δx");
     for r in s["runs"].as_array().unwrap() {
         assert_eq!(r["status"], "completed", "{}", r["run"]);
     }

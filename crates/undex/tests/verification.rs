@@ -33,11 +33,11 @@ fn sod_shock_tube_converges_to_the_exact_solution() {
     assert!(l1[1] < l1[0] && l1[2] < l1[1], "L1 decreases with N: {l1:?}");
 }
 
-fn slab(n: u64) -> serde_json::Value {
+fn slab(n: u64, h_factor: f64, burn: &str) -> serde_json::Value {
     let s = run_case(
-        &format!("slab{n}"),
+        &format!("slab{n}-h{h_factor}-{burn}"),
         "cases/liu2003/tnt_slab_detonation/case.toml",
-        &[format!("region[0].particles={n}")],
+        &[format!("region[0].particles={n}"), format!("scheme.h_factor={h_factor}"), format!("detonation.burn={burn}")],
     );
     assert_eq!(s["status"], "completed");
     s
@@ -51,16 +51,18 @@ fn slab(n: u64) -> serde_json::Value {
 /// 1000; slab mass ∫ρ dx within 0.2 % of ρ0 L; total energy (E0 included from t = 0)
 /// within 1e-4 (measured 2.4e-5).
 ///
-/// Known deviation (reported, not hidden): the peak pressure behind the front rises over
-/// the first microseconds and settles at 0.85 p_CJ for every resolution, burn rule and
-/// viscosity tried (a weak-detonation state; see docs/validation.md), so from 3 µs on it
-/// is checked to lie between 0.8 and 1.05 p_CJ, not within the 5 % the paper's claim
-/// would need.
+/// Known deviation at the seed's h = 1.5 Δx (reported, not hidden): the front peak
+/// settles at 0.85 p_CJ for every resolution and burn rule. At 1.5 Δx the lattice
+/// gradient of the cubic spline is 80/81 of the exact one (kernel test), and near the
+/// tangency of the Rayleigh line and the Hugoniot that 1.2 % turns the CJ state into a
+/// weak detonation (docs/validation.md §3). So from 3 µs on the peak is checked to lie
+/// between 0.8 and 1.05 p_CJ here, and the CJ convergence itself at h = 2 Δx in
+/// `slab_detonation_at_two_spacings_converges_to_the_cj_state`.
 #[test]
 fn slab_detonation_matches_the_cj_taylor_wave() {
     let mut l1 = Vec::new();
     for n in [1000u64, 2000] {
-        let s = slab(n);
+        let s = slab(n, 1.5, "ramp");
         let k = &s["key_numbers"];
         let tol = k["front_tolerance_m"].as_f64().unwrap();
         let fronts = k["fronts"].as_array().unwrap();
@@ -87,6 +89,39 @@ fn slab_detonation_matches_the_cj_taylor_wave() {
     eprintln!("slab L1 relative pressure error at 1000, 2000 particles: {l1:?}");
     assert!(l1[1] < 0.035, "L1 at 2000 particles: {}", l1[1]);
     assert!(l1[1] <= l1[0] * 1.01, "L1 does not grow with resolution: {l1:?}");
+}
+
+/// Reference: the exact planar CJ detonation with its Taylor wave (rigid wall), as above,
+/// with h = 2 Δx, where the 1D lattice gradient of the cubic spline is exact, and the
+/// β-burn (`ramp_beta`; the plain ramp piles up a growing spike at 2 Δx above 4000
+/// particles). Measures and tolerances at 1000 and 2000 particles: front peak at 14 µs
+/// within 5 % of p_CJ at 2000 particles and rising with resolution (measured 0.953,
+/// 0.971; 0.980 and 0.983 at 4000 and 8000); front within one spacing plus one
+/// smoothing length of D·t; plateau within 0.5 % of 5.634 GPa (measured 0.15 %,
+/// 0.11 %); L1 relative pressure error below 1 % at 2000 (measured 1.34 %, 0.77 %)
+/// with an observed order above 0.5 (measured 0.80).
+#[test]
+fn slab_detonation_at_two_spacings_converges_to_the_cj_state() {
+    let (mut l1, mut peak) = (Vec::new(), Vec::new());
+    for n in [1000u64, 2000] {
+        let s = slab(n, 2.0, "ramp_beta");
+        let k = &s["key_numbers"];
+        let tol = k["front_tolerance_m"].as_f64().unwrap();
+        for f in k["fronts"].as_array().unwrap() {
+            let e = f["front_error_m"].as_f64().unwrap();
+            assert!(e.abs() <= tol, "N = {n}, t = {}: front error {e} m > {tol} m", f["time_s"]);
+        }
+        let plateau = k["plateau"]["relative_error"].as_f64().unwrap();
+        assert!(plateau.abs() < 0.005, "N = {n}: plateau error {plateau}");
+        l1.push(k["l1_relative_pressure_error"].as_f64().unwrap());
+        peak.push(k["final_peak_over_cj"].as_f64().unwrap());
+    }
+    eprintln!("h = 2 dx, beta burn, N = 1000, 2000: front peak / p_CJ {peak:?}, L1 {l1:?}");
+    assert!((peak[1] - 1.0).abs() <= 0.05, "front peak / p_CJ at 2000 particles: {}", peak[1]);
+    assert!(peak[1] > peak[0], "the front peak rises with resolution: {peak:?}");
+    assert!(l1[1] < 0.01, "L1 at 2000 particles: {}", l1[1]);
+    let order = (l1[0] / l1[1]).log2();
+    assert!(order > 0.5, "observed order {order} ({l1:?})");
 }
 
 /// Reference: the artificial model's charge is JWL products at rest at (ρ0, E0):

@@ -181,4 +181,24 @@ mod tests {
         }
         assert!((CubicSpline::first_moment(2.0) - 7.0 / 30.0).abs() < 1e-15);
     }
+
+    /// The discrete first moment on a uniform 1D lattice of spacing Δx: the SPH gradient
+    /// of a linear field, Σ_j (m_j/ρ_j) (x_j − x_i) dW/dx_i, is exact when
+    /// S = 2 Σ_{k≥1} k Δx² |W'(kΔx)| = 1. Reference (exact, by hand from the piecewise
+    /// cubic): S = 80/81 at the seed's h = 1.5 Δx and S = 1 at h = 2 Δx. At 1.5 Δx every
+    /// gradient, dρ/dt and the pressure force are 1.2 % short: enough to turn the planar
+    /// CJ detonation into a weak one at 0.85 p_CJ (docs/validation.md §3), so the
+    /// verification of the slab is also run at 2 Δx. Tolerance: round-off.
+    #[test]
+    fn lattice_gradient_sum_is_exact_at_two_spacings_and_80_81_at_one_and_a_half() {
+        let k = CubicSpline;
+        let s = |h_over_dx: f64| -> f64 {
+            let (dx, h) = (1.0, h_over_dx);
+            2.0 * (1..10).map(|j| j as f64 * dx * dx * Kernel::<1>::derivative(&k, j as f64 * dx, h).abs()).sum::<f64>()
+        };
+        assert!((s(1.5) - 80.0 / 81.0).abs() < 1e-14, "S(1.5) = {}", s(1.5));
+        assert!((s(2.0) - 1.0).abs() < 1e-14, "S(2) = {}", s(2.0));
+        // and the continuum limit: wide kernels are exact too
+        assert!((s(3.0) - 1.0).abs() < 1e-12, "S(3) = {}", s(3.0));
+    }
 }

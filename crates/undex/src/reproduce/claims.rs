@@ -54,14 +54,20 @@ fn verdict(ok: Option<bool>) -> &'static str {
 
 pub fn evaluate(done: &[Done]) -> Vec<Value> {
     let mut out = Vec::new();
-    // 1. CJ convergence
-    if let Some(d) = find(done, "slab_detonation", "real") {
+    // 1. CJ convergence, at the seed's h = 1.5 Δx and at h = 2 Δx
+    for (study, setup) in [
+        ("slab_detonation", "the seed's h = 1.5 Δx"),
+        (super::H2_STUDY, "h = 2 Δx, where the discrete kernel gradient is exact; β-burn"),
+    ] {
+        let Some(d) = find(done, study, "real") else {
+            continue;
+        };
         let k = key(d);
         let q = k["final_peak_over_cj"].as_f64();
         let first = k["fronts"].as_array().and_then(|f| f.first()).and_then(|f| f["peak_over_cj"].as_f64());
         out.push(json!({
-            "claim": "With the process of the detonation, the detonation pressure converges to the C-J pressure",
-            "criterion": "front peak pressure within 5 % of p_CJ by 14 µs (4000 particles)",
+            "claim": format!("With the process of the detonation, the detonation pressure converges to the C-J pressure ({setup})"),
+            "criterion": format!("front peak pressure within 5 % of p_CJ by 14 µs ({} particles)", k["particles_in_charge"]),
             "measured": match (first, q) {
                 (Some(a), Some(b)) => format!("front peak / p_CJ = {a:.3} at 1 µs, {b:.3} at {:.0} µs", k["final_time_s"].as_f64().unwrap_or(0.0) * 1e6),
                 _ => "no front found".into(),

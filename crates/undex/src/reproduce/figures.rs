@@ -111,32 +111,49 @@ pub fn draw(dir: &Path, done: &[Done]) -> Result<Vec<(String, String, String)>, 
         if let (Some(last), Ok(wave)) = (profs.last(), crate::analysis::slab::taylor_wave(&real.case)) {
             let xs: Vec<f64> = (0..=2000).map(|k| x1 * k as f64 / 2000.0).collect();
             let ex: Vec<_> = xs.iter().map(|&x| wave.sample(x, last.time)).collect();
-            let panel = |y: &str, sph: &Vec<f64>, f: &dyn Fn(&undex_core::reference::taylor_wave::WaveState) -> f64| {
-                Panel::new("x [m]", y)
-                    .legend(true)
-                    .with_series(
-                        Series::line("SPH", last.x.iter().zip(sph).map(|(&x, &v)| (x, v)).collect())
-                            .markers()
-                            .color(categorical_color(0)),
+            // The same slab at h = 2 Δx, drawn over it when that run is in the study.
+            let h2 = find(done, super::H2_STUDY, "real")
+                .and_then(|d| profiles(d).ok())
+                .and_then(|p| p.into_iter().rev().find(|p| (p.time - last.time).abs() < 1e-9));
+            let n_seed = &key(real)["particles_in_charge"];
+            let panel = |y: &str,
+                         pick: fn(&Profile) -> &Vec<f64>,
+                         f: &dyn Fn(&undex_core::reference::taylor_wave::WaveState) -> f64| {
+                let mut p = Panel::new("x [m]", y).legend(true).with_series(
+                    Series::line(
+                        format!("SPH, h = 1.5 dx (seed), {n_seed} particles"),
+                        last.x.iter().zip(pick(last)).map(|(&x, &v)| (x, v)).collect(),
                     )
-                    .with_series(
+                    .markers()
+                    .color(categorical_color(0)),
+                );
+                if let Some(h2) = &h2 {
+                    p = p.with_series(
                         Series::line(
-                            "exact CJ detonation + Taylor wave",
-                            xs.iter().zip(&ex).map(|(&x, e)| (x, f(e))).collect(),
+                            format!("SPH, h = 2 dx, beta burn, {} particles", h2.x.len()),
+                            h2.x.iter().zip(pick(h2)).map(|(&x, &v)| (x, v)).collect(),
                         )
-                        .color(categorical_color(1)),
+                        .color(categorical_color(2)),
+                    );
+                }
+                p.with_series(
+                    Series::line(
+                        "exact CJ detonation + Taylor wave",
+                        xs.iter().zip(&ex).map(|(&x, e)| (x, f(e))).collect(),
                     )
+                    .color(categorical_color(1)),
+                )
             };
             let fig = Figure::new(
                 format!("Slab at {:.0} µs against the exact CJ detonation with its Taylor wave", last.time * 1e6),
                 1500,
                 500,
             )
-            .with_panel(panel("pressure [Pa]", &last.pressure, &|e| e.pressure))
-            .with_panel(panel("density [kg/m³]", &last.density, &|e| e.density))
-            .with_panel(panel("velocity [m/s]", &last.velocity, &|e| e.velocity))
+            .with_panel(panel("pressure [Pa]", |p| &p.pressure, &|e| e.pressure))
+            .with_panel(panel("density [kg/m³]", |p| &p.density, &|e| e.density))
+            .with_panel(panel("velocity [m/s]", |p| &p.velocity, &|e| e.velocity))
             .columns(3);
-            save("fig_taylor_wave", "Beyond the paper: the 14 µs profile against the exact solution (CJ state from the JWL set; rigid wall at x = 0).", fig)?;
+            save("fig_taylor_wave", "Beyond the paper: the 14 µs profile against the exact solution (CJ state from the JWL set; rigid wall at x = 0), at the seed's h = 1.5 Δx and at h = 2 Δx.", fig)?;
         }
     }
     // Fig. 4: slab peak pressures; Fig. 5: history at R/a = 2.5.

@@ -28,7 +28,8 @@ pub const SPHERE: &str = include_str!("../../../../cases/liu2003/tnt_sphere_137k
 /// One run of the study.
 #[derive(Clone, Debug)]
 pub struct Job {
-    /// "slab_detonation", "slab_in_water" or "sphere".
+    /// "slab_detonation", "slab_in_water", "sphere", or "slab_detonation_h2" (the slab
+    /// with h = 2 Δx, where the discrete kernel gradient is exact; see `H2_STUDY`).
     pub study: &'static str,
     /// "real" or "artificial".
     pub model: &'static str,
@@ -68,7 +69,15 @@ fn quick_overrides(study: &str) -> Vec<String> {
     }
 }
 
-/// The six runs.
+/// The slab detonation once more with h = 2 Δx instead of the seed's 1.5 Δx, and the
+/// β-burn. At 1.5 Δx the 1D cubic-spline gradient of a linear field on a uniform lattice
+/// is 80/81 of the exact one, and that 1.2 % error is enough to turn the CJ detonation
+/// into a weak one (front peak 0.85 p_CJ); at 2 Δx the lattice sum is exact, and the
+/// β-burn keeps the front from piling up a spike when the burn is programmed slower than
+/// the scheme's own CJ speed (docs/validation.md §3). 2000 particles keep it to seconds.
+pub const H2_STUDY: &str = "slab_detonation_h2";
+
+/// The seven runs: the paper's three cases in both models, and the slab at h = 2 Δx.
 pub fn jobs(quick: bool) -> Vec<Job> {
     let cases: [(&'static str, &'static str, &'static str); 3] = [
         ("slab_detonation", "cases/liu2003/tnt_slab_detonation/case.toml", SLAB_DETONATION),
@@ -92,6 +101,23 @@ pub fn jobs(quick: bool) -> Vec<Job> {
             out.push(Job { study, model, case_path: path, case_text: text, overrides });
         }
     }
+    let particles = if quick { 400 } else { 2000 };
+    let mut overrides = vec![
+        "detonation.model=real".to_string(),
+        "detonation.burn=ramp_beta".into(),
+        "scheme.h_factor=2.0".into(),
+        format!("region[0].particles={particles}"),
+    ];
+    if quick {
+        overrides.push("time.output_interval_s=2e-6".into());
+    }
+    out.push(Job {
+        study: H2_STUDY,
+        model: "real",
+        case_path: "cases/liu2003/tnt_slab_detonation/case.toml",
+        case_text: SLAB_DETONATION,
+        overrides,
+    });
     out
 }
 

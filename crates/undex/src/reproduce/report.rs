@@ -105,6 +105,31 @@ pub fn write(dir: &Path, done: &[Done], quick: bool, run_time: f64, workers: usi
             pct(d.outcome.summary["conservation"]["relative_energy_change"].as_f64())
         );
     }
+    if let Some(d) = find(done, super::H2_STUDY, "real") {
+        let k = key(d);
+        let n = &k["particles_in_charge"];
+        if let Some(f) = k["fronts"].as_array().and_then(|f| f.last()) {
+            let _ = writeln!(
+                w,
+                "| front peak pressure, h = 2 Δx, {n} particles [Pa] | {} | {} | {} | CJ state |",
+                g(&f["peak_pressure_pa"]),
+                g(&k["cj"]["pressure_pa"]),
+                pct(f["peak_over_cj"].as_f64().map(|q| q - 1.0))
+            );
+        }
+        let _ = writeln!(
+            w,
+            "| stagnant plateau pressure, h = 2 Δx [Pa] | {} | {} | {} | Taylor wave, rigid wall |",
+            g(&k["plateau"]["sph_mean_pressure_pa"]),
+            g(&k["plateau"]["exact_pressure_pa"]),
+            pct(k["plateau"]["relative_error"].as_f64())
+        );
+        let _ = writeln!(
+            w,
+            "| L1 relative pressure error, h = 2 Δx | {} | 0 | — | exact CJ detonation + Taylor wave |",
+            pct(k["l1_relative_pressure_error"].as_f64())
+        );
+    }
     if let Some(d) = find(done, "slab_detonation", "artificial") {
         let k = key(d);
         let _ = writeln!(
