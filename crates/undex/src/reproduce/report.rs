@@ -19,6 +19,34 @@ fn pct(v: Option<f64>) -> String {
     v.map(|x| format!("{:+.2} %", x * 100.0)).unwrap_or("—".into())
 }
 
+/// Front peak, plateau and L1 rows of one real-model slab run, labelled with its set-up.
+fn slab_rows(w: &mut String, d: &Done, setup: &str) {
+    let k = key(d);
+    let n = &k["particles_in_charge"];
+    if let Some(f) = k["fronts"].as_array().and_then(|f| f.last()) {
+        let _ = writeln!(
+            w,
+            "| front peak pressure at {:.0} µs, {setup}, {n} particles [Pa] | {} | {} | {} | CJ state of the JWL set (Rayleigh line tangent to the Hugoniot) |",
+            f["time_s"].as_f64().unwrap_or(0.0) * 1e6,
+            g(&f["peak_pressure_pa"]),
+            g(&k["cj"]["pressure_pa"]),
+            pct(f["peak_over_cj"].as_f64().map(|q| q - 1.0))
+        );
+    }
+    let _ = writeln!(
+        w,
+        "| stagnant plateau pressure, {setup} [Pa] | {} | {} | {} | Taylor wave, rigid wall (x < 0.522 D t) |",
+        g(&k["plateau"]["sph_mean_pressure_pa"]),
+        g(&k["plateau"]["exact_pressure_pa"]),
+        pct(k["plateau"]["relative_error"].as_f64())
+    );
+    let _ = writeln!(
+        w,
+        "| L1 relative pressure error over the slab, {setup} | {} | 0 | — | exact CJ detonation + Taylor wave |",
+        pct(k["l1_relative_pressure_error"].as_f64())
+    );
+}
+
 /// Write the report and the summary; returns the summary.
 pub fn write(dir: &Path, done: &[Done], quick: bool, run_time: f64, workers: usize) -> Result<Value, String> {
     let figures = super::figures::draw(dir, done)?;
@@ -65,11 +93,14 @@ pub fn write(dir: &Path, done: &[Done], quick: bool, run_time: f64, workers: usi
     let _ = writeln!(w, "\n## Key numbers against references\n");
     let _ =
         writeln!(w, "| quantity | undex | reference | difference | source of the reference |\n|---|---|---|---|---|");
+    for (study, setup) in [("slab_detonation", "h = 1.5 Δx (seed)"), (super::H2_STUDY, "h = 2 Δx, β-burn")] {
+        if let Some(d) = find(done, study, "real") {
+            slab_rows(w, d, setup);
+        }
+    }
     if let Some(d) = find(done, "slab_detonation", "real") {
         let k = key(d);
-        let cj = k["cj"]["pressure_pa"].as_f64();
         if let Some(f) = k["fronts"].as_array().and_then(|f| f.last()) {
-            let _ = writeln!(w, "| front peak pressure at {:.0} µs [Pa] | {} | {} | {} | CJ state of the JWL set (Rayleigh line tangent to the Hugoniot) |", f["time_s"].as_f64().unwrap_or(0.0) * 1e6, g(&f["peak_pressure_pa"]), g(&k["cj"]["pressure_pa"]), pct(f["peak_pressure_pa"].as_f64().zip(cj).map(|(a, b)| a / b - 1.0)));
             let _ = writeln!(
                 w,
                 "| front position at {:.0} µs [m] | {} | {} | {} m (tolerance {} m) | D·t, D = 6930 m/s |",
@@ -82,18 +113,6 @@ pub fn write(dir: &Path, done: &[Done], quick: bool, run_time: f64, workers: usi
         }
         let _ = writeln!(
             w,
-            "| stagnant plateau pressure [Pa] | {} | {} | {} | Taylor wave, rigid wall (x < 0.522 D t) |",
-            g(&k["plateau"]["sph_mean_pressure_pa"]),
-            g(&k["plateau"]["exact_pressure_pa"]),
-            pct(k["plateau"]["relative_error"].as_f64())
-        );
-        let _ = writeln!(
-            w,
-            "| L1 relative pressure error over the slab | {} | 0 | — | exact CJ detonation + Taylor wave |",
-            pct(k["l1_relative_pressure_error"].as_f64())
-        );
-        let _ = writeln!(
-            w,
             "| slab mass ∫ρ dx [kg/m²] | {} | {} | {} | ρ0 L (paper: equal shaded areas of Fig. 2) |",
             g(&k["mass"]["final_kg_m2"]),
             g(&k["mass"]["initial_kg_m2"]),
@@ -103,31 +122,6 @@ pub fn write(dir: &Path, done: &[Done], quick: bool, run_time: f64, workers: usi
             w,
             "| total energy change (incl. E0), real slab | {} | 0 | — | energy conservation |",
             pct(d.outcome.summary["conservation"]["relative_energy_change"].as_f64())
-        );
-    }
-    if let Some(d) = find(done, super::H2_STUDY, "real") {
-        let k = key(d);
-        let n = &k["particles_in_charge"];
-        if let Some(f) = k["fronts"].as_array().and_then(|f| f.last()) {
-            let _ = writeln!(
-                w,
-                "| front peak pressure, h = 2 Δx, {n} particles [Pa] | {} | {} | {} | CJ state |",
-                g(&f["peak_pressure_pa"]),
-                g(&k["cj"]["pressure_pa"]),
-                pct(f["peak_over_cj"].as_f64().map(|q| q - 1.0))
-            );
-        }
-        let _ = writeln!(
-            w,
-            "| stagnant plateau pressure, h = 2 Δx [Pa] | {} | {} | {} | Taylor wave, rigid wall |",
-            g(&k["plateau"]["sph_mean_pressure_pa"]),
-            g(&k["plateau"]["exact_pressure_pa"]),
-            pct(k["plateau"]["relative_error"].as_f64())
-        );
-        let _ = writeln!(
-            w,
-            "| L1 relative pressure error, h = 2 Δx | {} | 0 | — | exact CJ detonation + Taylor wave |",
-            pct(k["l1_relative_pressure_error"].as_f64())
         );
     }
     if let Some(d) = find(done, "slab_detonation", "artificial") {
