@@ -15,6 +15,12 @@ fn g(v: &Value) -> String {
     }
 }
 
+/// A small relative change, in scientific notation (energy drifts of 1e-5 would read
+/// "+0.00 %").
+fn rel(v: Option<f64>) -> String {
+    v.map(|x| format!("{x:+.1e}")).unwrap_or("—".into())
+}
+
 fn pct(v: Option<f64>) -> String {
     v.map(|x| format!("{:+.2} %", x * 100.0)).unwrap_or("—".into())
 }
@@ -121,7 +127,7 @@ pub fn write(dir: &Path, done: &[Done], quick: bool, run_time: f64, workers: usi
         let _ = writeln!(
             w,
             "| total energy change (incl. E0), real slab | {} | 0 | — | energy conservation |",
-            pct(d.outcome.summary["conservation"]["relative_energy_change"].as_f64())
+            rel(d.outcome.summary["conservation"]["relative_energy_change"].as_f64())
         );
     }
     if let Some(d) = find(done, "slab_detonation", "artificial") {
@@ -204,25 +210,25 @@ pub fn write(dir: &Path, done: &[Done], quick: bool, run_time: f64, workers: usi
         let _ = writeln!(w, "![{caption}]({rel})\n\n{caption}\n");
     }
 
-    let _ = writeln!(w, "## Runs\n\n| run | particles | steps | wall time [s] | particle-steps/s | energy change | output |\n|---|---|---|---|---|---|---|");
+    let _ = writeln!(w, "## Runs\n\n| run | particles | steps | wall time [s] | particle-steps/s | relative energy change | output |\n|---|---|---|---|---|---|---|");
     let mut runs = Vec::new();
     for d in done {
         let s = &d.outcome.summary;
-        let rel = d.dir.strip_prefix(dir).unwrap_or(&d.dir).display().to_string();
+        let out_rel = d.dir.strip_prefix(dir).unwrap_or(&d.dir).display().to_string();
         let _ = writeln!(
             w,
-            "| {} | {} | {} | {:.2} | {:.3e} | {} | `{rel}/` |",
+            "| {} | {} | {} | {:.2} | {:.3e} | {} | `{out_rel}/` |",
             d.job.label(),
             s["particles"],
             s["steps"],
             s["performance"]["wall_time_s"].as_f64().unwrap_or(0.0),
             s["performance"]["particle_steps_per_s"].as_f64().unwrap_or(0.0),
-            pct(s["conservation"]["relative_energy_change"].as_f64())
+            rel(s["conservation"]["relative_energy_change"].as_f64())
         );
         runs.push(json!({
             "run": d.job.label(), "status": s["status"], "particles": s["particles"], "steps": s["steps"],
             "wall_time_s": s["performance"]["wall_time_s"], "particle_steps_per_s": s["performance"]["particle_steps_per_s"],
-            "summary": format!("{rel}/summary.json"), "key_numbers": s["key_numbers"], "conservation": s["conservation"],
+            "summary": format!("{out_rel}/summary.json"), "key_numbers": s["key_numbers"], "conservation": s["conservation"],
         }));
     }
     let _ = writeln!(w, "\nMachine: {}.", crate::machine::describe());
