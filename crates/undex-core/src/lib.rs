@@ -19,6 +19,7 @@ pub mod kernel;
 pub mod material;
 pub mod neighbours;
 pub mod particles;
+mod quadrature;
 pub mod reference;
 pub mod vector;
 pub mod viscosity;

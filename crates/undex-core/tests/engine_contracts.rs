@@ -176,6 +176,24 @@ fn walls() -> Vec<Boundary<1>> {
     vec![Boundary::Symmetry(SymmetryPlane::new([-0.5], [1.0])), Boundary::Symmetry(SymmetryPlane::new([0.5], [-1.0]))]
 }
 
+/// The ideal gas on [−0.5, 0.5] between two symmetry walls, planar cubic spline.
+fn gas_tube(
+    scheme: SchemeConfig,
+    particles: &[InitialParticle<1>],
+) -> Simulation<1, Planar<1, CubicSpline>, SortedSweep> {
+    Simulation::new(
+        Planar::new(CubicSpline),
+        SortedSweep::default(),
+        scheme,
+        vec![gas()],
+        None,
+        walls(),
+        None,
+        ParticleState::new(particles),
+        true,
+    )
+}
+
 /// Contract: after a few warm-up steps, a time step allocates nothing — a pressure jump
 /// with continuity density, Sod with summation density and conduction, a detonating
 /// slab in water, and a spherical charge. Measure: the counting global allocator, on a
@@ -193,17 +211,7 @@ fn a_time_step_allocates_nothing() {
     pool.install(|| {
         ENROLLED.with(|e| e.set(true));
         let mut cases: Vec<Box<dyn FnMut() -> usize>> = Vec::new();
-        let mut s1 = Simulation::new(
-            Planar::new(CubicSpline),
-            SortedSweep::default(),
-            SchemeConfig::default(),
-            vec![gas()],
-            None,
-            walls(),
-            None,
-            ParticleState::new(&pressure_jump(800)),
-            true,
-        );
+        let mut s1 = gas_tube(SchemeConfig::default(), &pressure_jump(800));
         cases.push(Box::new(move || count(&mut s1)));
         let scheme = SchemeConfig {
             density: DensityMethod::Summation,
@@ -211,17 +219,7 @@ fn a_time_step_allocates_nothing() {
             h_factor: 2.0,
             ..Default::default()
         };
-        let mut s2 = Simulation::new(
-            Planar::new(CubicSpline),
-            SortedSweep::default(),
-            scheme,
-            vec![gas()],
-            None,
-            walls(),
-            None,
-            ParticleState::new(&sod(512)),
-            true,
-        );
+        let mut s2 = gas_tube(scheme, &sod(512));
         cases.push(Box::new(move || count(&mut s2)));
         let det = Detonation::Real {
             initiation: vec![Initiation::Plane { point: [0.0], normal: [1.0] }],
@@ -287,17 +285,7 @@ fn one_and_two_threads_give_identical_bits() {
     let _guard = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     let one_d = |threads: usize| {
         rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(|| {
-            let mut s = Simulation::new(
-                Planar::new(CubicSpline),
-                SortedSweep::default(),
-                SchemeConfig::default(),
-                vec![gas()],
-                None,
-                walls(),
-                None,
-                ParticleState::new(&sod(36_000)),
-                true,
-            );
+            let mut s = gas_tube(SchemeConfig::default(), &sod(36_000));
             run(&mut s, 30);
             (s.state.position.clone(), s.state.half.clone(), s.current().to_vec())
         })

@@ -20,7 +20,7 @@ use undex_core::eos::{Eos, IdealGas};
 use undex_core::geometry::{Geometry, Planar};
 use undex_core::kernel::CubicSpline;
 use undex_core::material::Material;
-use undex_core::neighbours::{CellList, NeighbourSearch, SortedSweep};
+use undex_core::neighbours::{CellList, NeighbourSearch};
 use undex_core::particles::{InitialParticle, ParticleState};
 use undex_core::{SchemeConfig, Simulation};
 
@@ -89,21 +89,6 @@ fn step_loop<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>>(
     })
 }
 
-/// A case's simulation (1D planar or spherical).
-pub fn case_simulation_1d(case: &Case) -> Simulation<1, Planar<1, CubicSpline>, SortedSweep> {
-    Simulation::new(
-        Planar::new(CubicSpline),
-        SortedSweep::default(),
-        case.scheme.clone(),
-        case.materials.clone(),
-        case.detonation.clone(),
-        case.boundaries.clone(),
-        Some(case.bounds),
-        ParticleState::new(&case.particles),
-        true,
-    )
-}
-
 fn embedded_case(name: &str, text: &str, overrides: &[String]) -> Result<Case, String> {
     let path = Path::new(name);
     let (text, file) = parse_case_text(path, text, overrides).map_err(|e| e.to_string())?;
@@ -117,7 +102,8 @@ pub fn bench_sod(scale: u64, steps: u64) -> Result<BenchResult, String> {
         SOD_CASE,
         &[format!("region[0].particles={}", 2560 * scale), format!("region[1].particles={}", 320 * scale)],
     )?;
-    let mut sim = case_simulation_1d(&case);
+    let mut sim =
+        crate::run::case_simulation(&case, Planar::new(CubicSpline), ParticleState::new(&case.particles), true);
     step_loop(&format!("sod N={}", case.particles.len()), &mut sim, steps)
 }
 
@@ -125,7 +111,8 @@ pub fn bench_sod(scale: u64, steps: u64) -> Result<BenchResult, String> {
 /// for `steps` steps from ignition.
 pub fn bench_slab(steps: u64) -> Result<BenchResult, String> {
     let case = embedded_case("cases/liu2003/tnt_slab_detonation/case.toml", SLAB_CASE, &[])?;
-    let mut sim = case_simulation_1d(&case);
+    let mut sim =
+        crate::run::case_simulation(&case, Planar::new(CubicSpline), ParticleState::new(&case.particles), true);
     step_loop(&format!("slab N={}", case.particles.len()), &mut sim, steps)
 }
 

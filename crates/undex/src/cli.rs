@@ -160,6 +160,20 @@ fn outcome_code(status: &RunStatus) -> i32 {
     }
 }
 
+/// Report a finished `run` or `resume` and turn it into the process exit code.
+fn finish(case: &Case, result: Result<crate::run::RunOutcome, impl std::fmt::Display>) -> i32 {
+    match result {
+        Ok(outcome) => {
+            report(case, &outcome);
+            outcome_code(&outcome.status)
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            EXIT_ERROR
+        }
+    }
+}
+
 fn report(case: &Case, outcome: &crate::run::RunOutcome) {
     let s = &outcome.summary;
     match &outcome.status {
@@ -226,16 +240,7 @@ pub fn main() -> i32 {
                 bar: None,
                 stop_after,
             };
-            match run_case(&case, &opts) {
-                Ok(outcome) => {
-                    report(&case, &outcome);
-                    outcome_code(&outcome.status)
-                }
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    EXIT_ERROR
-                }
-            }
+            finish(&case, run_case(&case, &opts))
         }
         Command::Check { case, set } => match load_case(&case, &set) {
             Ok(c) => {
@@ -317,16 +322,7 @@ pub fn main() -> i32 {
                 stop_after,
             };
             eprintln!("undex: resuming {} from t = {:e} s (step {})", case.name(), ck.time(), ck.step());
-            match resume_case(&case, &opts, ck) {
-                Ok(outcome) => {
-                    report(&case, &outcome);
-                    outcome_code(&outcome.status)
-                }
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    EXIT_ERROR
-                }
-            }
+            finish(&case, resume_case(&case, &opts, ck))
         }
         Command::Reproduce { out, quick, force, jobs, quiet } => {
             let dir =

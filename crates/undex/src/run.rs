@@ -269,6 +269,27 @@ fn peak_memory_bytes() -> Option<u64> {
     Some(line.split_whitespace().nth(1)?.parse::<u64>().ok()? * 1024)
 }
 
+/// The simulation of a 1D case in `geometry` from `state` (`fresh`: a new run rather
+/// than one restored from a checkpoint).
+pub fn case_simulation<G: Geometry<1>>(
+    case: &Case,
+    geometry: G,
+    state: ParticleState<1>,
+    fresh: bool,
+) -> Simulation<1, G, SortedSweep> {
+    Simulation::new(
+        geometry,
+        SortedSweep::default(),
+        case.scheme.clone(),
+        case.materials.clone(),
+        case.detonation.clone(),
+        case.boundaries.clone(),
+        Some(case.bounds),
+        state,
+        fresh,
+    )
+}
+
 fn run_with<G: Geometry<1>>(
     case: &Case,
     opts: &RunOptions,
@@ -298,17 +319,7 @@ fn run_with<G: Geometry<1>>(
         ),
     };
     let start_step = state.step;
-    let mut sim = Simulation::new(
-        geometry,
-        SortedSweep::default(),
-        case.scheme.clone(),
-        case.materials.clone(),
-        case.detonation.clone(),
-        case.boundaries.clone(),
-        Some(case.bounds),
-        state,
-        fresh,
-    );
+    let mut sim = case_simulation(case, geometry, state, fresh);
     let end = case.end_time();
     let times = &case.output_times;
     let tol = 1e-12 * end;

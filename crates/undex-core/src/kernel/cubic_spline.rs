@@ -110,16 +110,7 @@ impl<const D: usize> Kernel<D> for CubicSpline {
 mod tests {
     use super::*;
     use crate::kernel::Kernel;
-
-    /// Composite Simpson rule on [a, b] with n (even) intervals.
-    fn simpson(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {
-        let dx = (b - a) / n as f64;
-        let mut s = f(a) + f(b);
-        for k in 1..n {
-            s += if k % 2 == 1 { 4.0 } else { 2.0 } * f(a + k as f64 * dx);
-        }
-        s * dx / 3.0
-    }
+    use crate::quadrature::simpson;
 
     /// Reference: the normalisation ∫ W dV = 1 (seed: "normalization condition").
     /// Measure: Simpson quadrature over the support in each dimension. Tolerance 1e-10

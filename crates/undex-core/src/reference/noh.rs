@@ -95,16 +95,7 @@ pub fn noh_shock_radius(gamma: f64, u0: f64, t: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// Composite Simpson rule of f on [a, b] with n (even) intervals.
-    fn simpson(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {
-        let h = (b - a) / n as f64;
-        let mut sum = f(a) + f(b);
-        for i in 1..n {
-            sum += if i % 2 == 1 { 4.0 } else { 2.0 } * f(a + i as f64 * h);
-        }
-        sum * h / 3.0
-    }
+    use crate::quadrature::simpson;
 
     /// Reference: Noh (1987), spherical case with γ = 5/3, ρ0 = 1, u0 = 1: post-shock
     /// density 64, pressure 64/3, shock at r = t/3, density 16 just ahead of the shock.

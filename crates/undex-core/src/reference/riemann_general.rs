@@ -576,7 +576,8 @@ pub(crate) fn brent(
 mod tests {
     use super::*;
     use crate::eos::{IdealGas, Jwl, WaterPolynomial};
-    use crate::reference::taylor_wave::{gauss_legendre_8, JwlIsentrope, TaylorEnd, TaylorWave};
+    use crate::quadrature::gauss_legendre_8;
+    use crate::reference::taylor_wave::{JwlIsentrope, TaylorEnd, TaylorWave};
 
     fn rel(a: f64, b: f64) -> f64 {
         (a - b).abs() / b.abs().max(1e-300)

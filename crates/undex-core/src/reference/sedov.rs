@@ -269,15 +269,7 @@ impl Sedov {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn simpson(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {
-        let h = (b - a) / n as f64;
-        let mut sum = f(a) + f(b);
-        for i in 1..n {
-            sum += if i % 2 == 1 { 4.0 } else { 2.0 } * f(a + i as f64 * h);
-        }
-        sum * h / 3.0
-    }
+    use crate::quadrature::simpson;
 
     /// Reference: spherical ξ0 and α = ξ0^(−5): γ = 1.4, ξ0 ≈ 1.0328 (α ≈ 0.8511);
     /// γ = 5/3, ξ0 ≈ 1.1517 (α ≈ 0.4936) (Sedov; Kamm & Timmes 2007). Tolerance 1e-3
