@@ -15,7 +15,7 @@ use undex_core::kernel::CubicSpline;
 use undex_core::material::{Explosive, Material};
 use undex_core::neighbours::{NeighbourSearch, SortedSweep};
 use undex_core::particles::{InitialParticle, ParticleState};
-use undex_core::{DensityMethod, SchemeConfig, Simulation};
+use undex_core::{DensityMethod, Formulation, SchemeConfig, Simulation};
 
 /// Counts allocations while `COUNTING` is set, made by the threads that run the
 /// simulation (the test thread and the rayon pool's workers), not by the test harness.
@@ -337,4 +337,113 @@ fn free_gas_conserves_mass_momentum_and_energy() {
     assert!(t1.momentum[0].abs() < 1e-12 * scale, "momentum {} vs scale {scale}", t1.momentum[0]);
     let de = (t1.total_energy() - t0.total_energy()) / t0.total_energy();
     assert!(de.abs() < 1e-5, "relative energy change {de}");
+}
+
+/// Reference: the spherical equations give back as heat exactly the work of their
+/// forces (geometry::spherical (S6)), so d/dt Σ m (u + v²/2) = Σ m (v·Dv/Dt + Du/Dt) = 0
+/// in the semi-discrete equations. Measure: that sum on a rough state — shells of
+/// uneven spacing with irregular velocities and pressures, compressing and expanding
+/// pairs (artificial viscosity on), mirror particles at the centre — for both
+/// formulations, with and without artificial conduction. Tolerance: 1e-12 of
+/// Σ m (|v·Dv/Dt| + |Du/Dt|) (round-off). The earlier source-term form (−2pv/(ρr) per
+/// particle) missed it by 6.5e-3 of that scale on this state (seed form).
+#[test]
+fn spherical_heating_equals_the_work_of_the_forces() {
+    let _guard = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    let n = 120;
+    let dr = 1.0 / n as f64;
+    let particles: Vec<InitialParticle<1>> = (0..n)
+        .map(|i| {
+            let s = i as f64;
+            let r = (s + 0.5 + 0.2 * (1.7 * s).sin()) * dr;
+            InitialParticle {
+                position: [r],
+                velocity: [0.3 * (2.3 * s).sin() + 0.5 * r],
+                density: 1.0 + 0.2 * (0.9 * s).cos(),
+                specific_energy: 2.0 + (1.3 * s).sin(),
+                mass: 4.0 * std::f64::consts::PI * r * r * dr,
+                material: 0,
+            }
+        })
+        .collect();
+    let conduction = PriceConductivity { alpha_u: 1.0 };
+    for formulation in [Formulation::Seed, Formulation::DensityWeighted] {
+        for conduction in [None, Some(conduction)] {
+            let scheme = SchemeConfig { formulation, conduction, ..SchemeConfig::default() };
+            let mut s = Simulation::new(
+                Spherical,
+                SortedSweep::default(),
+                scheme,
+                vec![gas()],
+                None,
+                vec![Boundary::Symmetry(SymmetryPlane::new([0.0], [1.0]))],
+                None,
+                ParticleState::new(&particles),
+                true,
+            );
+            s.evaluate().unwrap();
+            let (mut sum, mut scale) = (0.0, 0.0);
+            for ((f, r), m) in s.current().iter().zip(s.rates()).zip(&s.state.mass) {
+                let (work, heat) = (m * f.velocity[0] * r.acceleration[0], m * r.specific_energy);
+                sum += work + heat;
+                scale += work.abs() + heat.abs();
+            }
+            assert!(scale > 0.0);
+            assert!(
+                sum.abs() < 1e-12 * scale,
+                "{formulation:?}, conduction {}: {sum:e} of {scale:e}",
+                conduction.is_some()
+            );
+        }
+    }
+}
+
+/// Reference: a homologous expansion v = αr at uniform p and ρ has ∇·v = 3α, so
+/// Du/Dt = −3α p/ρ exactly. Measure: the energy rate of every shell of a uniform lattice
+/// with mirror particles at the centre (expanding pairs: no artificial viscosity), both
+/// formulations. Tolerance: 1.5 % away from the outer edge, the innermost shells
+/// included (the residual is the cubic spline's lattice sum at h = 1.5 Δr, 80/81;
+/// without the pairs' hoop work the rate is a third of the exact one).
+#[test]
+fn spherical_homologous_expansion_has_the_exact_energy_rate() {
+    let _guard = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    let (n, alpha, rho, u) = (80, 2.0, 1.0, 2.5);
+    let dr = 1.0 / n as f64;
+    let particles: Vec<InitialParticle<1>> = (0..n)
+        .map(|i| {
+            let r = (i as f64 + 0.5) * dr;
+            InitialParticle {
+                position: [r],
+                velocity: [alpha * r],
+                density: rho,
+                specific_energy: u,
+                mass: 4.0 * std::f64::consts::PI * r * r * rho * dr,
+                material: 0,
+            }
+        })
+        .collect();
+    let exact = -3.0 * alpha * 0.4 * u; // −3α p/ρ, p/ρ = (γ − 1) u
+    for formulation in [Formulation::Seed, Formulation::DensityWeighted] {
+        let scheme = SchemeConfig { formulation, ..SchemeConfig::default() };
+        let mut s = Simulation::new(
+            Spherical,
+            SortedSweep::default(),
+            scheme,
+            vec![gas()],
+            None,
+            vec![Boundary::Symmetry(SymmetryPlane::new([0.0], [1.0]))],
+            None,
+            ParticleState::new(&particles),
+            true,
+        );
+        s.evaluate().unwrap();
+        for (i, r) in s.rates().iter().enumerate().take(n - 5) {
+            let e = (r.specific_energy - exact) / exact;
+            assert!(
+                e.abs() < 1.5e-2,
+                "{formulation:?}, shell {i}: Du/Dt = {} vs {exact} ({e:+.3e})",
+                r.specific_energy
+            );
+        }
+    }
 }

@@ -36,51 +36,36 @@ fn noh(n: u64) -> Value {
 }
 
 /// Reference: the exact spherical Noh solution (Noh 1987; γ = 5/3, ρ0 = 1, u0 = 1:
-/// shock at r = t/3, post-shock density 64), at t = 0.6, N = 200 and 400 shells.
-/// Measures and tolerances (measured values at b93c3ad in brackets):
-/// * L1 density error over r ≤ 1.5 r_s: at N = 400 ≤ 3.2 [2.452, ×1.3]; observed order
-///   log2(L1_200/L1_400) ≥ 0.6 [0.87]. (Above N = 400 the L1 error stalls near 2.3:
-///   the scheme's shock runs 1.4 % slow and the plateau is 3.4 % dense at any
-///   resolution, as in the planar Noh problem with the same scheme; README.)
-/// * shock radius within 2 % of t/3 at N = 400 [−0.88 %; −1.38 % at N = 3200];
-/// * post-shock plateau median within 4 % of 64 at N = 400 [+1.6 %; +3.4 % at N = 3200];
-/// * total energy change below 2.7 % at N = 400 [−2.09 %, ×1.3], and the drift at
-///   least 35 % smaller at N = 400 than at 200 [ratio 0.525: first order];
-/// * mass exact (Lagrangian particles);
-/// * at N = 1600, where the error has stalled: L1 ≤ 3.0 [2.289, ×1.3], shock radius
-///   within 2 % [−1.33 %], plateau within 4.5 % [+3.25 %], energy change below 0.71 %
-///   [−0.546 %, ×1.3].
+/// shock at r = t/3, post-shock density 64), at t = 0.6, N = 400 and 1600 shells.
+/// Measures and tolerances (measured values with the compatible energy equation of
+/// geometry::spherical (S6) in brackets):
+/// * L1 density error over r ≤ 1.5 r_s: at N = 1600 ≤ 3.1 [2.384, ×1.3]; observed order
+///   per doubling ½ log2(L1_400/L1_1600) ≥ 0.8 [1.16];
+/// * shock radius within 6 % of t/3 at N = 400 [+4.6 %] and within 1 % at 1600 [+0.20 %];
+/// * post-shock plateau median within 16 % of 64 at N = 400 [−12.2 %] and within 2 % at
+///   1600 [−0.77 %];
+/// * total energy conserved to 1e-4 [1.5e-6, 6.7e-7: the leapfrog's error];
+/// * mass exact (Lagrangian particles).
 #[test]
 fn noh_implosion_matches_the_exact_solution() {
-    let (a, b) = (noh(200), noh(400));
+    let (a, b) = (noh(400), noh(1600));
     let l1 = [num(&a, &["key_numbers", "l1_density"]), num(&b, &["key_numbers", "l1_density"])];
-    let order = (l1[0] / l1[1]).log2();
-    let shock = num(&b, &["key_numbers", "shock_radius_relative_error"]);
-    let plateau = num(&b, &["key_numbers", "plateau_relative_error"]);
+    let order = 0.5 * (l1[0] / l1[1]).log2();
+    let shock = [
+        num(&a, &["key_numbers", "shock_radius_relative_error"]),
+        num(&b, &["key_numbers", "shock_radius_relative_error"]),
+    ];
+    let plateau =
+        [num(&a, &["key_numbers", "plateau_relative_error"]), num(&b, &["key_numbers", "plateau_relative_error"])];
     let de =
         [num(&a, &["conservation", "relative_energy_change"]), num(&b, &["conservation", "relative_energy_change"])];
-    eprintln!(
-        "Noh N = 200, 400: L1 {l1:?} (order {order:.2}), shock {shock:+.4}, plateau {plateau:+.4}, energy {de:?}"
-    );
-    assert!(l1[1] <= 3.2, "L1 at N = 400: {}", l1[1]);
-    assert!(order >= 0.6, "observed order {order} (L1 {l1:?})");
-    assert!(shock.abs() <= 0.02, "shock radius relative error {shock}");
-    assert!(plateau.abs() <= 0.04, "plateau relative error {plateau}");
-    assert!(de[1].abs() <= 0.027, "energy change at N = 400: {}", de[1]);
-    assert!(de[1].abs() <= 0.65 * de[0].abs(), "energy drift does not shrink with N: {de:?}");
-    let c = noh(1600);
-    let (l1_c, shock_c, plateau_c, de_c) = (
-        num(&c, &["key_numbers", "l1_density"]),
-        num(&c, &["key_numbers", "shock_radius_relative_error"]),
-        num(&c, &["key_numbers", "plateau_relative_error"]),
-        num(&c, &["conservation", "relative_energy_change"]),
-    );
-    eprintln!("Noh N = 1600: L1 {l1_c}, shock {shock_c:+.4}, plateau {plateau_c:+.4}, energy {de_c:+.2e}");
-    assert!(l1_c <= 3.0, "L1 at N = 1600: {l1_c}");
-    assert!(shock_c.abs() <= 0.02, "shock radius relative error at N = 1600: {shock_c}");
-    assert!(plateau_c.abs() <= 0.045, "plateau relative error at N = 1600: {plateau_c}");
-    assert!(de_c.abs() <= 0.0071, "energy change at N = 1600: {de_c}");
-    for s in [&a, &b, &c] {
+    eprintln!("Noh N = 400, 1600: L1 {l1:?} (order {order:.2}), shock {shock:?}, plateau {plateau:?}, energy {de:?}");
+    assert!(l1[1] <= 3.1, "L1 at N = 1600: {}", l1[1]);
+    assert!(order >= 0.8, "observed order {order} (L1 {l1:?})");
+    assert!(shock[0].abs() <= 0.06 && shock[1].abs() <= 0.01, "shock radius relative errors {shock:?}");
+    assert!(plateau[0].abs() <= 0.16 && plateau[1].abs() <= 0.02, "plateau relative errors {plateau:?}");
+    for (s, de) in [(&a, de[0]), (&b, de[1])] {
+        assert!(de.abs() <= 1e-4, "energy change {de}");
         assert!(num(s, &["conservation", "relative_mass_change"]).abs() < 1e-12);
     }
 }
@@ -101,6 +86,28 @@ fn sedov(n: u64) -> Value {
     s
 }
 
+/// Reference: exact energy conservation of the spherical equations (geometry::spherical
+/// (S6)) and the exact Sedov–Taylor solution (γ = 1.4, E = 1, ρ0 = 1: R = 1.0328
+/// (E t²/ρ0)^(1/5) = 0.751 at t = 0.45), N = 200 and 400 shells. Measures and
+/// tolerances (measured in brackets): total energy change ≤ 1e-3 [−1.4e-4, −6.9e-5; the
+/// earlier source-term form: +32 %, +6 %]; shock radius within 3 % of R [−1.6 %, −2.2 %]
+/// — a bound, not a convergence result (see the ignored test below); peak density at
+/// least 0.9 × 6 at N = 400 [1.009].
+#[test]
+fn sedov_blast_conserves_energy_and_places_the_shock() {
+    for n in [200, 400] {
+        let s = sedov(n);
+        let de = num(&s, &["conservation", "relative_energy_change"]);
+        assert!(de.abs() <= 1e-3, "N = {n}: energy change {de}");
+        let shock = num(&s, &["key_numbers", "shock_radius_relative_error"]);
+        assert!(shock.abs() <= 0.03, "N = {n}: shock radius relative error {shock}");
+        if n == 400 {
+            let peak = num(&s, &["key_numbers", "peak_density_over_exact"]);
+            assert!(peak >= 0.9, "peak density / 6 = {peak}");
+        }
+    }
+}
+
 /// Reference: the exact Sedov–Taylor solution (γ = 1.4, E = 1, ρ0 = 1: R = 1.0328
 /// (E t²/ρ0)^(1/5) = 0.751 at t = 0.45, peak density 6), N = 200 and 400 shells.
 /// Measures: both runs complete; shock radius within 3 % of R; peak density at least
@@ -108,13 +115,14 @@ fn sedov(n: u64) -> Value {
 /// ≥ 0.5; total energy within 2 %; deposited energy within 2 % of E (the midpoint shell
 /// masses hold 1 − 1/(4n²) of the core volume: 0.984 for n = 4 core shells).
 ///
-/// Ignored: the case runs (density-weighted formulation) but does not converge: energy
-/// +6 % at N = 400, −8 % at 1600 (cases/verification/sedov_spherical/README.md). The
-/// tolerances are therefore NOT measured: they are provisional (what an SPH code of this
-/// order should meet at this resolution) and must be re-derived once the spherical
-/// formulation conserves energy.
+/// Ignored: energy is now conserved (test above), but the L1 error does not fall with N
+/// (0.37, 0.48, 0.53, 0.54 at N = 200, 400, 800, 1600; shock −1.6 … −2.4 %): the hot
+/// core keeps too much energy with continuity density, and the planar Sedov problem with
+/// the same scheme lags the same way (cases/verification/sedov_spherical/README.md).
+/// The tolerances are NOT measured: they are provisional and must be re-derived once the
+/// case converges.
 #[test]
-#[ignore = "spherical Sedov does not converge: energy drift of the spherical formulation (README of the case)"]
+#[ignore = "spherical Sedov does not converge: L1 flat with N (continuity density at the hot core; README of the case)"]
 fn sedov_blast_matches_the_exact_solution() {
     let (a, b) = (sedov(200), sedov(400));
     let l1 = [num(&a, &["key_numbers", "l1_density"]), num(&b, &["key_numbers", "l1_density"])];

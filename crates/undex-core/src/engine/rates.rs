@@ -7,7 +7,9 @@
 //!   Du_i/Dt = ½ Σ_j m_j (p_i/ρ_i² + p_j/ρ_j² + Π_ij) (v_i·g_i + v_j·g_j)
 //!             [+ artificial conduction, optional]
 //!
-//! plus, in spherical geometry, the self-term j = i (see `geometry::spherical`).
+//! with m_j the geometry's pair mass (m/(4πr²) in spherical geometry), plus, in
+//! spherical geometry, the source term −2ρv/r and the pair's share of the hoop work in
+//! the energy equation, so that heat = work of the forces (`geometry::spherical` (S6)).
 //!
 //! The time-step rule of the seed, Δt = min_i ξ h_i / [h_i(∇·v_i + c_i + 1.2(α c_i +
 //! β|∇·v_i|))], is dimensionally inconsistent as printed (h_i multiplies a speed); it is
@@ -81,6 +83,14 @@ fn pair<const D: usize, G: Geometry<D>>(
         scheme.viscosity.term_with_inverse_density(dot(&vab, &g.x_ij), g.r2, h_ab, 0.5 * (da.c + db.c), inv_rho_mean);
     acc.mu_max = acc.mu_max.max(v.mu_abs);
     let vg = dot(&da.v, &g.grad_i) + dot(&db.v, &g.grad_j);
+    // Spherical geometry: the pair's forces differ by a hoop force; its work, with the
+    // factor hoop_k = 1 − A_j/A_i, is shared between the two (geometry::spherical (S6)).
+    // Planar: hoop_k = 0.
+    let (hoop_k, gv_a, gv_b) = if G::HAS_SOURCE_TERMS {
+        (1.0 - geometry.area_ratio(&set.x[a], &set.x[b]), dot(&da.v, &g.grad_i), dot(&db.v, &g.grad_i))
+    } else {
+        (0.0, 0.0, 0.0)
+    };
     match scheme.formulation {
         Formulation::Seed => {
             let f = db.m * (da.p_over_rho2 + db.p_over_rho2 + v.pi);
@@ -88,7 +98,7 @@ fn pair<const D: usize, G: Geometry<D>>(
             for k in 0..D {
                 acc.dv[k] -= f * g.grad_i[k];
             }
-            acc.du += 0.5 * f * vg;
+            acc.du += 0.5 * f * (vg + hoop_k * gv_a);
         }
         Formulation::DensityWeighted => {
             let volume_b = db.m / db.rho;
@@ -97,11 +107,20 @@ fn pair<const D: usize, G: Geometry<D>>(
             for k in 0..D {
                 acc.dv[k] -= f * g.grad_i[k];
             }
-            acc.du += (da.p / da.rho * volume_b + 0.5 * db.m * v.pi) * vg;
+            acc.du += (da.p / da.rho * volume_b + 0.5 * db.m * v.pi) * vg
+                + 0.5
+                    * db.m
+                    * hoop_k
+                    * ((da.p + db.p) / (da.rho * db.rho) * gv_a
+                        + (da.p - db.p) / (da.rho * db.rho) * gv_b
+                        + v.pi * gv_a);
         }
     }
     if let Some(cond) = &scheme.conduction {
-        acc.du += db.m * cond.coefficient_with_inverse_density(da.u, db.u, da.p, db.p, inv_rho_mean) * g.dw_dr;
+        // Spherical: the mean of the two pair masses m/A, so that the heat i gains is
+        // the heat j loses (planar: 1 − hoop_k/2 = 1).
+        let m_b = db.m * (1.0 - 0.5 * hoop_k);
+        acc.du += m_b * cond.coefficient_with_inverse_density(da.u, db.u, da.p, db.p, inv_rho_mean) * g.dw_dr;
     }
     true
 }
@@ -149,9 +168,7 @@ pub(super) fn compute<const D: usize, G: Geometry<D>>(
                 acc.du += 2.0 * da.m * da.p_over_rho2 * vgs;
             }
             if G::HAS_SOURCE_TERMS && !quiescent {
-                let (src_rho, src_u) = geometry.source_terms(&set.x[a], &da.v, da.rho, da.p);
-                acc.drho += src_rho;
-                acc.du += src_u;
+                acc.drho += geometry.density_source(&set.x[a], &da.v, da.rho);
             }
             let Acc { drho, dv, du, mu_max, .. } = acc;
             let div_v = -drho / da.rho;

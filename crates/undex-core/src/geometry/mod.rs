@@ -52,7 +52,7 @@ pub trait Geometry<const D: usize>: Copy + Send + Sync + 'static {
     /// (false in planar geometry, where ∇W(0) = 0).
     const HAS_SELF_GRADIENT: bool;
 
-    /// Whether the geometry adds source terms to the density and energy rates.
+    /// Whether the geometry adds source terms (and the hoop work of `area_ratio`).
     const HAS_SOURCE_TERMS: bool = false;
 
     /// Mass a particle carries in the pair sums: its mass in planar geometry, its mass
@@ -62,11 +62,19 @@ pub trait Geometry<const D: usize>: Copy + Send + Sync + 'static {
         mass
     }
 
-    /// Geometric source terms (Dρ/Dt, Du/Dt) of a particle at x moving with v, with
-    /// density ρ and pressure p (zero in planar geometry).
+    /// Geometric source term of the density rate, Dρ/Dt [kg/(m³·s)], of a particle at
+    /// x moving with v at density ρ (zero in planar geometry).
     #[inline(always)]
-    fn source_terms(&self, _x: &[f64; D], _v: &[f64; D], _density: f64, _pressure: f64) -> (f64, f64) {
-        (0.0, 0.0)
+    fn density_source(&self, _x: &[f64; D], _v: &[f64; D], _density: f64) -> f64 {
+        0.0
+    }
+
+    /// Ratio A_j/A_i of the areas of particles j and i (1 in planar geometry, (r_j/r_i)²
+    /// in spherical): with the pair masses m/A, the pair's forces differ by the hoop
+    /// force whose work the energy equation gives back (see `spherical.rs`).
+    #[inline(always)]
+    fn area_ratio(&self, _xi: &[f64; D], _xj: &[f64; D]) -> f64 {
+        1.0
     }
 
     /// Self-gradient ∂W(x_i, x_i, h)/∂x_i taken in the first argument only.

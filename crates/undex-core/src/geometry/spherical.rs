@@ -1,28 +1,55 @@
-//! One-dimensional spherical symmetry: the radial Euler equations with their geometric
-//! source terms, discretised with the planar 1D operators of the seed, and a mirror
-//! (reflective) condition at the centre.
+//! One-dimensional spherical symmetry: the radial Euler equations discretised with the
+//! planar 1D operators of the seed, a geometric source term, an energy equation that
+//! gives back exactly the work of the forces, and a mirror condition at the centre.
 //!
 //! In spherical symmetry (radius r ≥ 0, radial velocity v):
 //!
 //!   (S1)  Dρ/Dt = −ρ ∂v/∂r − 2ρv/r,
 //!   (S2)  Dv/Dt = −(1/ρ) ∂p/∂r,
-//!   (S3)  Du/Dt = −(p/ρ) ∂v/∂r − 2pv/(ρr).
+//!   (S3)  Du/Dt = −(p/ρ) (1/r²) ∂(r² v)/∂r.
 //!
-//! Each particle is a shell of mass m at radius r. The radial derivatives are the
-//! seed's planar SPH sums (its continuity, momentum and energy equations, including the
-//! artificial viscosity) taken with the shell's mass per unit area, μ = m/(4π r²), so
-//! that μ/ρ is the shell's radial thickness (S4); the last terms of (S1) and (S3) are
-//! added per particle (S5). The centre r = 0 is a symmetry point: particles within a
-//! kernel support of it are mirrored to −r with reversed velocity (the symmetry-plane
-//! ghosts of `boundary`), which gives ∂p/∂r = 0 and v = 0 at the centre and stops
-//! shells from crossing it. h = η μ/ρ (the shell's thickness times η).
+//! Each particle is a shell of mass m at radius r with area A = 4π r². The radial
+//! derivatives of (S1) and (S2) are the planar SPH sums of the engine (the seed's or the
+//! density-weighted form, artificial viscosity included) taken with the shell's mass per
+//! unit area, μ = m/A, so that μ/ρ is the shell's radial thickness (S4); the last term of
+//! (S1) is added per particle (S5).
 //!
-//! A first version used the shell-integrated 3D kernel of Omang, Børve & Trulsen
-//! (J. Comput. Phys. 213, 2006, 391–412). It conserves energy exactly, but its kernel
-//! gradients vanish as r → 0 (the shell kernel is even in r), so nothing stops the
-//! innermost shells once they move inward: in the 137 kg charge they crossed r = 0
-//! within 10–450 µs. The source-term form above does not have that defect; its energy
-//! conservation is approximate (measured in the spherical verification cases).
+//! (S6) Energy. With the masses per unit area the force of j on i, −m_i μ_j S_ij ∂W, and
+//! of i on j, +m_j μ_i S_ij ∂W, differ (S_ij: the pair's p/ρ² and Π terms): their
+//! difference is the pair's share of the hoop force. The energy equation is built so
+//! that the heat the pair receives equals the work its two forces do,
+//!
+//!   m_i Du_i + m_j Du_j = −(F_ij v_i + F_ji v_j),
+//!
+//! which conserves Σ m (u + v²/2) exactly in the semi-discrete equations (only the time
+//! integration errs). The planar energy term of each formulation is kept and the rest,
+//! D_ij ∝ (1/A_j − 1/A_i) ∂W (…), is shared between i and j: in `engine::rates` each
+//! particle adds μ_j k_ij (…) ∂W with k_ij = 1 − A_j/A_i (`area_ratio`), taking its own
+//! velocity for the pressure-sum part (so the innermost shell's hoop work uses its own
+//! motion) and the pressure difference with the neighbour's velocity (so that at a
+//! contact, where velocity is continuous and pressures differ, the share stays small).
+//! For a smooth flow the sum over j approaches −2pv/(ρr), the last term of (S3): a
+//! homologous flow v = αr gets Du/Dt = −3αp/ρ. Artificial conduction uses the mean of
+//! the two pair masses, ½(μ_j + m_j/A_i), so that it too only moves heat.
+//!
+//! This construction is undex's own, derived from the seed's planar equations (the
+//! energy balance of the pair is that of compatible hydrodynamics, Caramana et al., J.
+//! Comput. Phys. 146, 1998, 227–262: forces first, then heat = work). It replaced two
+//! published-literature attempts that failed here:
+//! * the shell-integrated 3D kernel of Omang, Børve & Trulsen (J. Comput. Phys. 213,
+//!   2006, 391–412): conservative, but its gradients vanish as r → 0 (the shell kernel
+//!   is even in r), so the innermost shells of the 137 kg charge crossed r = 0 within
+//!   10–450 µs;
+//! * the planar sums with μ and both source terms −2ρv/r, −2pv/(ρr) (the usual
+//!   "geometric source" form): stable and consistent, but not conservative (the 137 kg
+//!   sphere gained 3.7 % energy, the Sedov blast +6 %/−8 %/−10 % at 400/1600/3200).
+//! A symmetric pair weight 1/(4π r_i r_j) (conservative, exact for homologous flow with
+//! odd mirror masses) was also tried: the innermost shell collapses onto r = 0.
+//!
+//! The centre r = 0 is a symmetry point: particles within a kernel support of it are
+//! mirrored to −r with reversed velocity (the symmetry-plane ghosts of `boundary`),
+//! which gives ∂p/∂r = 0 and v = 0 at the centre and stops shells from crossing it.
+//! h = η μ/ρ (the shell's thickness times η).
 
 use super::{Geometry, PairGradients};
 use crate::kernel::{CubicSpline, Kernel};
@@ -67,11 +94,17 @@ impl Geometry<1> for Spherical {
         mass / (4.0 * PI * x[0] * x[0])
     }
 
-    /// (S5): the geometric terms −2ρv/r of (S1) and −2pv/(ρr) of (S3).
+    /// (S5): the geometric term −2ρv/r of (S1); that of (S3) is in the pair sums (S6).
     #[inline(always)]
-    fn source_terms(&self, x: &[f64; 1], v: &[f64; 1], density: f64, pressure: f64) -> (f64, f64) {
-        let f = 2.0 * v[0] / x[0];
-        (-density * f, -pressure / density * f)
+    fn density_source(&self, x: &[f64; 1], v: &[f64; 1], density: f64) -> f64 {
+        -2.0 * density * v[0] / x[0]
+    }
+
+    /// (S6): A_j/A_i = (r_j/r_i)².
+    #[inline(always)]
+    fn area_ratio(&self, xi: &[f64; 1], xj: &[f64; 1]) -> f64 {
+        let q = xj[0] / xi[0];
+        q * q
     }
 
     #[inline(always)]
@@ -122,7 +155,7 @@ mod tests {
                     drho += muj * (alpha * r[i] - vj) * pg.grad_i[0];
                 }
             }
-            let (src, _) = g.source_terms(&[r[i]], &[alpha * r[i]], 1.0, 1.0);
+            let src = g.density_source(&[r[i]], &[alpha * r[i]], 1.0);
             let total = drho + src;
             assert!((total + 3.0 * alpha).abs() < 1e-2 * 3.0 * alpha, "r = {}: Dρ/Dt = {total}", r[i]);
         }
