@@ -194,6 +194,21 @@ fn gas_tube(
     )
 }
 
+/// The ideal gas in spherical geometry, mirrored at the centre r = 0.
+fn gas_sphere(scheme: SchemeConfig, particles: &[InitialParticle<1>]) -> Simulation<1, Spherical, SortedSweep> {
+    Simulation::new(
+        Spherical,
+        SortedSweep::default(),
+        scheme,
+        vec![gas()],
+        None,
+        vec![Boundary::Symmetry(SymmetryPlane::new([0.0], [1.0]))],
+        None,
+        ParticleState::new(particles),
+        true,
+    )
+}
+
 /// Contract: after a few warm-up steps, a time step allocates nothing — a pressure jump
 /// with continuity density, Sod with summation density and conduction, a detonating
 /// slab in water, and a spherical charge. Measure: the counting global allocator, on a
@@ -370,17 +385,7 @@ fn spherical_heating_equals_the_work_of_the_forces() {
     for formulation in [Formulation::Seed, Formulation::DensityWeighted] {
         for conduction in [None, Some(conduction)] {
             let scheme = SchemeConfig { formulation, conduction, ..SchemeConfig::default() };
-            let mut s = Simulation::new(
-                Spherical,
-                SortedSweep::default(),
-                scheme,
-                vec![gas()],
-                None,
-                vec![Boundary::Symmetry(SymmetryPlane::new([0.0], [1.0]))],
-                None,
-                ParticleState::new(&particles),
-                true,
-            );
+            let mut s = gas_sphere(scheme, &particles);
             s.evaluate().unwrap();
             let (mut sum, mut scale) = (0.0, 0.0);
             for ((f, r), m) in s.current().iter().zip(s.rates()).zip(&s.state.mass) {
@@ -425,17 +430,7 @@ fn spherical_homologous_expansion_has_the_exact_energy_rate() {
     let exact = -3.0 * alpha * 0.4 * u; // −3α p/ρ, p/ρ = (γ − 1) u
     for formulation in [Formulation::Seed, Formulation::DensityWeighted] {
         let scheme = SchemeConfig { formulation, ..SchemeConfig::default() };
-        let mut s = Simulation::new(
-            Spherical,
-            SortedSweep::default(),
-            scheme,
-            vec![gas()],
-            None,
-            vec![Boundary::Symmetry(SymmetryPlane::new([0.0], [1.0]))],
-            None,
-            ParticleState::new(&particles),
-            true,
-        );
+        let mut s = gas_sphere(scheme, &particles);
         s.evaluate().unwrap();
         for (i, r) in s.rates().iter().enumerate().take(n - 5) {
             let e = (r.specific_energy - exact) / exact;

@@ -82,15 +82,12 @@ fn pair<const D: usize, G: Geometry<D>>(
     let v =
         scheme.viscosity.term_with_inverse_density(dot(&vab, &g.x_ij), g.r2, h_ab, 0.5 * (da.c + db.c), inv_rho_mean);
     acc.mu_max = acc.mu_max.max(v.mu_abs);
-    let vg = dot(&da.v, &g.grad_i) + dot(&db.v, &g.grad_j);
+    let va_gi = dot(&da.v, &g.grad_i);
+    let vg = va_gi + dot(&db.v, &g.grad_j);
     // Spherical geometry: the pair's forces differ by a hoop force; its work, with the
     // factor hoop_k = 1 − A_j/A_i, is shared between the two (geometry::spherical (S6)).
     // Planar: hoop_k = 0.
-    let (hoop_k, gv_a, gv_b) = if G::HAS_SOURCE_TERMS {
-        (1.0 - geometry.area_ratio(&set.x[a], &set.x[b]), dot(&da.v, &g.grad_i), dot(&db.v, &g.grad_i))
-    } else {
-        (0.0, 0.0, 0.0)
-    };
+    let hoop_k = if G::HAS_SOURCE_TERMS { 1.0 - geometry.area_ratio(&set.x[a], &set.x[b]) } else { 0.0 };
     match scheme.formulation {
         Formulation::Seed => {
             let f = db.m * (da.p_over_rho2 + db.p_over_rho2 + v.pi);
@@ -98,7 +95,7 @@ fn pair<const D: usize, G: Geometry<D>>(
             for k in 0..D {
                 acc.dv[k] -= f * g.grad_i[k];
             }
-            acc.du += 0.5 * f * (vg + hoop_k * gv_a);
+            acc.du += 0.5 * f * (vg + hoop_k * va_gi);
         }
         Formulation::DensityWeighted => {
             let volume_b = db.m / db.rho;
@@ -107,13 +104,12 @@ fn pair<const D: usize, G: Geometry<D>>(
             for k in 0..D {
                 acc.dv[k] -= f * g.grad_i[k];
             }
-            acc.du += (da.p / da.rho * volume_b + 0.5 * db.m * v.pi) * vg
-                + 0.5
-                    * db.m
-                    * hoop_k
-                    * ((da.p + db.p) / (da.rho * db.rho) * gv_a
-                        + (da.p - db.p) / (da.rho * db.rho) * gv_b
-                        + v.pi * gv_a);
+            acc.du += (da.p / da.rho * volume_b + 0.5 * db.m * v.pi) * vg;
+            if G::HAS_SOURCE_TERMS {
+                // The pressure sum with i's velocity, the pressure difference with j's.
+                let vb_gi = dot(&db.v, &g.grad_i);
+                acc.du += 0.5 * hoop_k * (f * va_gi + db.m * (da.p - db.p) / (da.rho * db.rho) * vb_gi);
+            }
         }
     }
     if let Some(cond) = &scheme.conduction {
@@ -156,16 +152,6 @@ pub(super) fn compute<const D: usize, G: Geometry<D>>(
                 for &b in neighbours {
                     pairs += pair(geometry, scheme, set, a, b as usize, &mut acc) as u64;
                 }
-            }
-            if G::HAS_SELF_GRADIENT && !quiescent {
-                // The particle's own contribution to its density (j = i).
-                let gs = geometry.self_gradient(&set.x[a], h_a);
-                let vgs = dot(&da.v, &gs);
-                acc.drho += 2.0 * da.m * vgs;
-                for k in 0..D {
-                    acc.dv[k] -= 2.0 * da.m * da.p_over_rho2 * gs[k];
-                }
-                acc.du += 2.0 * da.m * da.p_over_rho2 * vgs;
             }
             if G::HAS_SOURCE_TERMS && !quiescent {
                 acc.drho += geometry.density_source(&set.x[a], &da.v, da.rho);

@@ -48,10 +48,6 @@ pub trait Geometry<const D: usize>: Copy + Send + Sync + 'static {
     /// Kernel value W(x_i, x_j, h_ij) [1/m^D]; 0 outside the support.
     fn pair_value(&self, xi: &[f64; D], xj: &[f64; D], hij: f64) -> f64;
 
-    /// Whether a particle interacts with itself through the kernel gradient
-    /// (false in planar geometry, where ∇W(0) = 0).
-    const HAS_SELF_GRADIENT: bool;
-
     /// Whether the geometry adds source terms (and the hoop work of `area_ratio`).
     const HAS_SOURCE_TERMS: bool = false;
 
@@ -76,9 +72,6 @@ pub trait Geometry<const D: usize>: Copy + Send + Sync + 'static {
     fn area_ratio(&self, _xi: &[f64; D], _xj: &[f64; D]) -> f64 {
         1.0
     }
-
-    /// Self-gradient ∂W(x_i, x_i, h)/∂x_i taken in the first argument only.
-    fn self_gradient(&self, xi: &[f64; D], hi: f64) -> [f64; D];
 
     /// Measure of the coordinate element a particle of mass m [kg] at density ρ
     /// occupies, as a length^D: m/ρ in planar geometry, m/(4π r² ρ) (the radial

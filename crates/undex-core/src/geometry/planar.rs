@@ -51,13 +51,6 @@ impl<const D: usize, K: Kernel<D>> Geometry<D> for Planar<D, K> {
         self.kernel.value(r, hij)
     }
 
-    const HAS_SELF_GRADIENT: bool = false;
-
-    #[inline(always)]
-    fn self_gradient(&self, _xi: &[f64; D], _hi: f64) -> [f64; D] {
-        [0.0; D]
-    }
-
     #[inline(always)]
     fn coordinate_volume(&self, _x: &[f64; D], mass: f64, density: f64) -> f64 {
         mass / density

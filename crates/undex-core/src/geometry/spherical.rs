@@ -79,14 +79,7 @@ impl Geometry<1> for Spherical {
         Kernel::<1>::value(&CubicSpline, (xi[0] - xj[0]).abs(), hij)
     }
 
-    const HAS_SELF_GRADIENT: bool = false;
-
     const HAS_SOURCE_TERMS: bool = true;
-
-    #[inline(always)]
-    fn self_gradient(&self, _xi: &[f64; 1], _hi: f64) -> [f64; 1] {
-        [0.0]
-    }
 
     /// (S4): the shell's mass per unit area μ = m/(4π r²) [kg/m²].
     #[inline(always)]
