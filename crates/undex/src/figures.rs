@@ -8,7 +8,9 @@
 //! * "gauges": pressure histories at the gauges;
 //! * "peak_pressure": peak pressure against distance (underwater cases);
 //! * "field_maps": 2D runs: pressure and density maps at every output time, with colour
-//!   bars (`field_map.rs`), as `figures/field_map_NNNN.png` for `profiles/profile_NNNN.csv`.
+//!   bars (`field_map.rs`), as `figures/field_map_NNNN.png` for `profiles/profile_NNNN.csv`;
+//! * "directivity": with `analysis.kind = "directivity"`, peak pressure and arrival time
+//!   against the polar angle, one curve per distance.
 
 use crate::analysis::profiles::{read_profile, Profile};
 use crate::case::schema::AnalysisKind;
@@ -22,7 +24,6 @@ use std::path::Path;
 /// Draw the figures the case asks for; returns their paths relative to `dir` (each PNG,
 /// then its SVG).
 pub fn case_figures(case: &Case, dir: &Path, record: &RunRecord, summary: &Value) -> Result<Vec<String>, String> {
-    let _ = summary;
     std::fs::create_dir_all(dir.join("figures")).map_err(|e| format!("{}: {e}", dir.display()))?;
     // Read once: field maps draw the files as written, the line figures 2D/3D profiles
     // against the distance from the origin.
@@ -59,10 +60,57 @@ pub fn case_figures(case: &Case, dir: &Path, record: &RunRecord, summary: &Value
                     }
                 }
             }
+            "directivity" => {
+                if let Some(fig) = directivity_figure(&title, &summary["key_numbers"]) {
+                    save("directivity", fig)?;
+                }
+            }
             _ => {}
         }
     }
     Ok(files)
+}
+
+/// Peak pressure and arrival time against the polar angle θ, one curve (with markers at
+/// the gauges) per distance, from the directivity analysis; `None` without it.
+fn directivity_figure(title: &str, key_numbers: &Value) -> Option<Figure> {
+    let rings = key_numbers["distances"].as_array()?;
+    let points = |ring: &Value, key: &str| -> Vec<(f64, f64)> {
+        ring["gauges"]
+            .as_array()
+            .map(|g| g.iter().filter_map(|e| Some((e["polar_angle_deg"].as_f64()?, e[key].as_f64()?))).collect())
+            .unwrap_or_default()
+    };
+    let top = rings.iter().filter_map(|r| r["peak_max_pa"].as_f64()).fold(0.0, f64::max);
+    let last = rings.iter().flat_map(|r| points(r, "arrival_time_s")).map(|p| p.1).fold(0.0, f64::max);
+    let (pu, tu) = (figure_units::pressure(top), figure_units::time(last));
+    // log pressure: the rings' peaks differ by about the ratio of their distances squared
+    let mut peak = Panel::new("polar angle θ from the axis [°]", pu.axis("peak pressure"))
+        .x_range(0.0, 180.0)
+        .y_log()
+        .legend(true);
+    let mut arrival =
+        Panel::new("polar angle θ from the axis [°]", tu.axis("arrival (half peak)")).x_range(0.0, 180.0).legend(true);
+    for (k, ring) in rings.iter().enumerate() {
+        let label = match (ring["distance_m"].as_f64(), ring["distance_over_a"].as_f64()) {
+            (Some(r), Some(ra)) => format!("R = {} m (R/a = {})", figure_units::number(r), figure_units::number(ra)),
+            (Some(r), None) => format!("R = {} m", figure_units::number(r)),
+            _ => continue,
+        };
+        let color = categorical_color(k);
+        let p: Vec<(f64, f64)> = points(ring, "peak_pressure_pa").into_iter().map(|(a, v)| (a, pu.of(v))).collect();
+        let t: Vec<(f64, f64)> = points(ring, "arrival_time_s").into_iter().map(|(a, v)| (a, tu.of(v))).collect();
+        peak = peak.with_series(Series::line(label.clone(), p.clone()).color(color));
+        peak = peak.with_series(Series::new(p).markers().color(color));
+        arrival = arrival.with_series(Series::line(label, t.clone()).color(color));
+        arrival = arrival.with_series(Series::new(t).markers().color(color));
+    }
+    Some(
+        Figure::new(format!("{title}: peak pressure and arrival against polar angle"), 1400, 600)
+            .with_panel(peak)
+            .with_panel(arrival)
+            .columns(2),
+    )
 }
 
 /// Pressure, density, velocity and specific energy along x at every output time. Pressure

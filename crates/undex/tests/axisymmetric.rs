@@ -180,3 +180,91 @@ fn a_charge_near_a_rigid_wall_loads_it_with_the_reflected_shock_pressure() {
     let energy = s["conservation"]["relative_energy_change"].as_f64().unwrap();
     assert!(energy.abs() < 1e-3, "energy {energy}");
 }
+
+const CYLINDER_LD3_RZ: &str = "cases/underwater/tnt_137kg_cylinder_ld3_rz/case.toml";
+
+/// Peak pressure [Pa] and half-peak arrival [s] by polar angle [°] on the ring at
+/// `r_over_a` of a directivity analysis.
+fn ring(k: &serde_json::Value, r_over_a: f64) -> (serde_json::Value, Vec<(f64, f64, f64)>) {
+    let rings = k["distances"].as_array().expect("distances");
+    let r = rings
+        .iter()
+        .find(|r| (r["distance_over_a"].as_f64().unwrap() - r_over_a).abs() < 1e-3)
+        .unwrap_or_else(|| panic!("no ring at R/a = {r_over_a}: {k}"))
+        .clone();
+    let g = r["gauges"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|g| {
+            let f = |key: &str| g[key].as_f64().unwrap_or_else(|| panic!("{key} of {g}"));
+            (f("polar_angle_deg"), f("peak_pressure_pa"), f("arrival_time_s"))
+        })
+        .collect();
+    (r, g)
+}
+
+/// A 137 kg TNT cylinder of length/diameter 3 (`cases/underwater/tnt_137kg_cylinder_ld3_rz`)
+/// at a coarse spacing R/8 (a/13.2), lit at one end and at its centre, the
+/// `directivity` analysis on rings at 2.5 a and 5 a (a: the radius of the sphere of equal
+/// mass), every 15° of polar angle. References, measures and tolerances:
+/// * centre initiation: the problem is symmetric about the plane z = 0, the lattice too,
+///   so the peaks and arrivals at θ and 180° − θ agree to the gauges' 1e-6 m rounding
+///   (measured 8e-7; tolerance 1e-5);
+/// * end initiation: the programmed burn reaches the far face L/D_CJ = 142.5 µs after
+///   the near one, so the pulse ahead of the detonation (θ = 0°) arrives later than the
+///   one behind it (180°), though from the same 0.186 m of water, by less than L/D (the
+///   forward-driven pulse is the faster one): measured 0.79 L/D; bounds 0.3–1.0 L/D. It
+///   is also the stronger, driven by the detonation front's normal incidence on the far
+///   face where the near face sees the products at the rear of the Taylor wave: measured
+///   2.0× at 2.5 a; bound 1.5× (a burn that ignored the initiation point fails both);
+/// * centre initiation, 5 a: the long charge radiates more strongly sideways than along
+///   its axis (its side has 6 times the area of its two end faces): 90° over 0° measured 1.32; bound 1.15;
+/// * the solid-angle mean peak at 5 a against the converged 1D sphere of equal mass
+///   (277 MPa, docs/validation.md §5): within 15 % for both initiations (measured −7.6 %
+///   and −6.1 %; at the shipped spacing R/12, −0.6 % and +1.0 %: the case's README; the
+///   r–z sphere at that spacing reads −7.7 %, so part of the difference is the shape's);
+/// * total energy conserved to 1e-3 (measured 3.2e-4 and 3.4e-4).
+#[test]
+fn a_cylindrical_charge_s_shock_depends_on_direction_and_initiation() {
+    let s = 0.164592966 / 8.0;
+    let spacing = [format!("region[0].spacing_m={s}"), format!("region[1].spacing_m={s}")];
+    let (o, end) = run_case_summary("cylinder-end", CYLINDER_LD3_RZ, &spacing);
+    assert_ok(&o, "cylinder, end-initiated");
+    let mut centre_sets = spacing.to_vec();
+    centre_sets.push("detonation.initiation[0].position_m=[0.0, 0.0]".to_string());
+    let (o, centre) = run_case_summary("cylinder-centre", CYLINDER_LD3_RZ, &centre_sets);
+    assert_ok(&o, "cylinder, centre-initiated");
+
+    for (name, run) in [("end", &end), ("centre", &centre)] {
+        let energy = run["conservation"]["relative_energy_change"].as_f64().unwrap();
+        assert!(energy.abs() < 1e-3, "{name}: energy {energy}");
+        let (r5, _) = ring(&run["key_numbers"], 5.0);
+        let mean = r5["mean_peak_over_directions_pa"].as_f64().expect("a mean over 0-180°");
+        eprintln!(
+            "{name}: mean peak at 5 a {:.1} MPa ({:+.1} % of the 1D sphere)",
+            mean / 1e6,
+            (mean / 277e6 - 1.0) * 100.0
+        );
+        assert!((mean / 277e6 - 1.0).abs() < 0.15, "{name}: mean peak at 5 a {mean:e} Pa");
+    }
+
+    for r_over_a in [2.5, 5.0] {
+        let (_, g) = ring(&centre["key_numbers"], r_over_a);
+        assert_eq!(g.len(), 13, "every 15° from 0 to 180°");
+        for (a, b) in g.iter().zip(g.iter().rev()) {
+            assert!((a.0 + b.0 - 180.0).abs() < 1e-3, "{a:?} {b:?}");
+            assert!((a.1 / b.1 - 1.0).abs() < 1e-5 && (a.2 / b.2 - 1.0).abs() < 1e-5, "mirror: {a:?} {b:?}");
+        }
+    }
+    let (_, g) = ring(&centre["key_numbers"], 5.0);
+    assert!(g[6].1 > 1.15 * g[0].1, "centre-lit, 5 a: side-on {:e} Pa against end-on {:e} Pa", g[6].1, g[0].1);
+
+    let (_, g) = ring(&end["key_numbers"], 2.5);
+    let (ahead, behind) = (g[0], g[12]);
+    let burn = 6.0 * 0.164592966 / 6930.0;
+    let lag = (ahead.2 - behind.2) / burn;
+    eprintln!("end-lit, 2.5 a: ahead/behind peak {:.2}, arrival lag {lag:.2} L/D", ahead.1 / behind.1);
+    assert!(ahead.1 > 1.5 * behind.1, "ahead {ahead:?} behind {behind:?}");
+    assert!(lag > 0.3 && lag < 1.0, "arrival lag {lag} L/D: ahead {ahead:?} behind {behind:?}");
+}

@@ -7,6 +7,7 @@ use serde_json::Value;
 use std::path::Path;
 
 pub mod bubble;
+pub mod directivity;
 pub mod noh;
 pub mod profiles;
 pub mod sedov;
@@ -32,6 +33,7 @@ pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Option<Val
         AnalysisKind::ShockWall => shock_wall::analyse(case, dir, record).map(Some),
         AnalysisKind::Bubble => bubble::analyse(case, dir, record).map(Some),
         AnalysisKind::WallReflection => wall_reflection::analyse(case, dir, record).map(Some),
+        AnalysisKind::Directivity => directivity::analyse(case, dir, record).map(Some),
     }
 }
 

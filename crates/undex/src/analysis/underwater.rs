@@ -16,7 +16,7 @@ use undex_core::reference::riemann_general::{solve_riemann, Side};
 use undex_core::reference::underwater_empirical::{cole, cole_validity, penney_dasgupta_peak_pressure};
 
 /// Water's reference density [kg/m³] and sound speed [m/s] from its EOS.
-fn water_impedance(case: &Case) -> Result<(f64, f64, Eos), String> {
+pub(super) fn water_impedance(case: &Case) -> Result<(f64, f64, Eos), String> {
     for m in &case.materials {
         if let Some(rho0) = m.eos.liquid_reference_density() {
             return Ok((rho0, m.eos.sound_speed_squared(rho0, 0.0).sqrt(), m.eos.clone()));

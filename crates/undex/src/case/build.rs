@@ -824,7 +824,7 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
     }
 
     // --- output and analysis
-    const FIGURES: &[&str] = &["profiles", "gauges", "exact", "peak_pressure", "field_maps"];
+    const FIGURES: &[&str] = &["profiles", "gauges", "exact", "peak_pressure", "field_maps", "directivity"];
     for (i, f) in spec.output.figures.iter().enumerate() {
         if !FIGURES.contains(&f.as_str()) {
             return Err(ck.err(
@@ -833,6 +833,12 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
             ));
         }
         let dimension = spec.case.dimension;
+        if f == "directivity" && spec.analysis.as_ref().map(|a| a.kind) != Some(AnalysisKind::Directivity) {
+            return Err(ck.err(
+                &format!("output.figures[{i}]"),
+                "\"directivity\" draws the directivity analysis: it needs [analysis] kind = \"directivity\"",
+            ));
+        }
         if f == "field_maps" && (dimension != 2 || !spec.output.profiles) {
             return Err(ck.err(
                 &format!("output.figures[{i}]"),
@@ -881,13 +887,17 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
     if let Some(a) = &spec.analysis {
         let any_dimension = matches!(
             a.kind,
-            AnalysisKind::Sedov | AnalysisKind::Noh | AnalysisKind::Sod | AnalysisKind::WallReflection
+            AnalysisKind::Sedov
+                | AnalysisKind::Noh
+                | AnalysisKind::Sod
+                | AnalysisKind::WallReflection
+                | AnalysisKind::Directivity
         );
         if spec.case.dimension > 1 && !any_dimension {
             return Err(ck.err(
                 "analysis.kind",
                 format!(
-                    "\"{}\" is an analysis of 1D runs; a {}D case can ask for \"sedov\", \"noh\", \"sod\" or \"wall_reflection\" (or no analysis)",
+                    "\"{}\" is an analysis of 1D runs; a {}D case can ask for \"sedov\", \"noh\", \"sod\", \"wall_reflection\" or \"directivity\" (or no analysis)",
                     snake_case(&format!("{:?}", a.kind)),
                     spec.case.dimension
                 ),
@@ -901,6 +911,31 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
         }
         if let Some(v) = a.blast_energy_j {
             ck.positive("analysis.blast_energy_j", v)?;
+        }
+        if a.kind == AnalysisKind::Directivity {
+            if spec.case.dimension == 1 {
+                return Err(ck.err(
+                    "analysis.kind",
+                    "\"directivity\" compares directions around a charge: it needs a 2D or 3D case",
+                ));
+            }
+            if gauges.is_empty() {
+                return Err(ck.err("analysis.kind", "\"directivity\" reads the gauges: add [[gauge]] entries"));
+            }
+            if let Some(c) = &a.centre_m {
+                let centre = match spec.case.dimension {
+                    2 => ck.vector::<2>("analysis.centre_m", c)?.to_vec(),
+                    _ => ck.vector::<3>("analysis.centre_m", c)?.to_vec(),
+                };
+                if let Some(g) = gauges.iter().find(|g| g.position == centre) {
+                    return Err(ck.err(
+                        "analysis.centre_m",
+                        format!("gauge \"{}\" sits at the centre: it has no direction", g.name),
+                    ));
+                }
+            }
+        } else if a.centre_m.is_some() {
+            return Err(ck.err("analysis.centre_m", "is a key of the \"directivity\" analysis only"));
         }
         if a.kind == AnalysisKind::WallReflection {
             if ambient_pa != 0.0 {

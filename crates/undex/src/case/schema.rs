@@ -628,7 +628,8 @@ pub struct OutputSpec {
     /// uses every step.
     pub gauge_interval_s: Option<f64>,
     /// Named figure sets to draw: "profiles", "gauges", "exact" (case-specific exact
-    /// solution overlay), "peak_pressure", "field_maps" (2D: pressure and density maps).
+    /// solution overlay), "peak_pressure", "field_maps" (2D: pressure and density maps),
+    /// "directivity" (peaks against polar angle; with the directivity analysis).
     #[serde(default)]
     pub figures: Vec<String>,
     /// Probe lines: fields interpolated at evenly spaced points at every output time.
@@ -663,7 +664,7 @@ fn yes() -> bool {
 #[serde(deny_unknown_fields)]
 pub struct AnalysisSpec {
     /// "sod", "slab_detonation", "underwater", "noh", "sedov", "shock_wall", "bubble",
-    /// "wall_reflection".
+    /// "wall_reflection", "directivity".
     pub kind: AnalysisKind,
     /// Charge size a \[m\] (slab length or sphere radius) for R/a, when not implied.
     pub charge_size_m: Option<f64>,
@@ -675,6 +676,9 @@ pub struct AnalysisSpec {
     /// the wall, at the same distance from the charge (gauge names).
     pub incident_gauge: Option<String>,
     pub wall_gauge: Option<String>,
+    /// Directivity: the charge centre the gauges' distances and polar angles are taken
+    /// from \[m\] (D numbers; default the origin).
+    pub centre_m: Option<Vec<f64>>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
@@ -690,4 +694,6 @@ pub enum AnalysisKind {
     Bubble,
     /// A shock's peak on a rigid wall against the normal reflection of the free-field peak.
     WallReflection,
+    /// 2D/3D: peaks against the polar angle at fixed distances from the charge centre.
+    Directivity,
 }
