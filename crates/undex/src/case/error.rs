@@ -41,8 +41,9 @@ pub fn line_of(text: &str, pos: usize) -> usize {
     text[..pos.min(text.len())].bytes().filter(|&b| b == b'\n').count() + 1
 }
 
-/// Line of the key at a dotted path (`region[1].x_max_m`, or `region.1.x_max_m`) in a
-/// TOML document, if it is written there (the nearest enclosing key otherwise).
+/// Line of the key at a dotted path (`region[1].x_max_m`, `region.1.x_max_m` or
+/// `region[water].x_max_m`) in a TOML document, if it is written there (the nearest
+/// enclosing key otherwise).
 pub fn locate(text: &str, field: &str) -> Option<usize> {
     let doc = text.parse::<toml_edit::Document<String>>().ok()?;
     let parts = split_path(field);
@@ -55,8 +56,16 @@ pub fn locate(text: &str, field: &str) -> Option<usize> {
             break;
         };
         span = key.span().or(span);
-        if let Some(PathPart::Index(idx)) = parts.get(i + 1) {
-            match value.as_array_of_tables().and_then(|a| a.get(*idx)) {
+        let entry = match parts.get(i + 1) {
+            Some(PathPart::Index(idx)) => Some(value.as_array_of_tables().and_then(|a| a.get(*idx))),
+            Some(PathPart::Name(name)) => Some(value.as_array_of_tables().and_then(|a| {
+                let mut named = a.iter().filter(|t| entry_name(*t) == Some(name.as_str()));
+                named.next().filter(|_| named.next().is_none())
+            })),
+            _ => None,
+        };
+        if let Some(entry) = entry {
+            match entry {
                 Some(t) => {
                     span = t.span().or(span);
                     table = t;
@@ -75,37 +84,86 @@ pub fn locate(text: &str, field: &str) -> Option<usize> {
     span.map(|s| line_of(text, s.start))
 }
 
-pub(crate) enum PathPart {
-    Key(String),
-    Index(usize),
+/// The `name` of an entry of an array of tables, where it has one.
+pub(crate) fn entry_name(t: &dyn toml_edit::TableLike) -> Option<&str> {
+    t.get("name").and_then(|v| v.as_str())
 }
 
-/// Split `a.b[2].c` (or `a.b.2.c`) into keys and indices.
+#[derive(Debug, PartialEq)]
+pub(crate) enum PathPart {
+    Key(String),
+    /// `[2]`, or a key that is a whole number (`region.2`).
+    Index(usize),
+    /// `[water]` or `["water, far"]`: the entry of an array of tables with that `name`.
+    Name(String),
+}
+
+/// Split `a.b[2].c` (or `a.b.2.c`, or `a.b[NAME].c`) into keys, indices and names. The
+/// text between `[` and `]` is an index when it is a whole number and a name otherwise
+/// (it may hold dots, spaces and commas: `region[water, far].grading.growth`; quotes
+/// around it are dropped, so `region["7"]` is the entry named 7).
 pub(crate) fn split_path(field: &str) -> Vec<PathPart> {
-    let mut out = Vec::new();
-    for seg in field.split('.') {
-        let mut rest = seg;
-        while let Some(open) = rest.find('[') {
-            let (name, tail) = rest.split_at(open);
-            if !name.is_empty() {
-                out.push(PathPart::Key(name.to_string()));
-            }
-            match tail.find(']') {
-                Some(close) => {
-                    if let Ok(i) = tail[1..close].parse() {
-                        out.push(PathPart::Index(i));
-                    }
-                    rest = &tail[close + 1..];
-                }
-                None => rest = "",
-            }
+    fn flush(seg: &mut String, out: &mut Vec<PathPart>) {
+        let s = std::mem::take(seg);
+        if s.is_empty() {
+            return;
         }
-        if !rest.is_empty() {
-            match rest.parse::<usize>() {
-                Ok(i) => out.push(PathPart::Index(i)),
-                Err(_) => out.push(PathPart::Key(rest.to_string())),
-            }
+        match s.parse::<usize>() {
+            Ok(i) => out.push(PathPart::Index(i)),
+            Err(_) => out.push(PathPart::Key(s)),
         }
     }
+    let mut out = Vec::new();
+    let mut seg = String::new();
+    let mut chars = field.chars();
+    while let Some(c) = chars.next() {
+        match c {
+            '.' => flush(&mut seg, &mut out),
+            '[' => {
+                flush(&mut seg, &mut out);
+                let inner: String = chars.by_ref().take_while(|&c| c != ']').collect();
+                let inner = inner.trim();
+                let quoted = inner.len() >= 2
+                    && ((inner.starts_with('"') && inner.ends_with('"'))
+                        || (inner.starts_with('\'') && inner.ends_with('\'')));
+                if quoted {
+                    out.push(PathPart::Name(inner[1..inner.len() - 1].to_string()));
+                } else if let Ok(i) = inner.parse::<usize>() {
+                    out.push(PathPart::Index(i));
+                } else if !inner.is_empty() {
+                    out.push(PathPart::Name(inner.to_string()));
+                }
+            }
+            _ => seg.push(c),
+        }
+    }
+    flush(&mut seg, &mut out);
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paths_split_into_keys_indices_and_names() {
+        use PathPart::*;
+        let k = |s: &str| Key(s.to_string());
+        assert_eq!(split_path("region[1].x_max_m"), vec![k("region"), Index(1), k("x_max_m")]);
+        assert_eq!(split_path("region.1.x_max_m"), vec![k("region"), Index(1), k("x_max_m")]);
+        assert_eq!(
+            split_path("region[water, far].grading.growth"),
+            vec![k("region"), Name("water, far".into()), k("grading"), k("growth")]
+        );
+        assert_eq!(split_path("gauge[\"R/a=2.5\"].x_m"), vec![k("gauge"), Name("R/a=2.5".into()), k("x_m")]);
+        assert_eq!(split_path("region['7'].x"), vec![k("region"), Name("7".into()), k("x")]);
+    }
+
+    #[test]
+    fn locate_finds_entries_by_name() {
+        let text = "[[region]]\nname = \"a\"\nx = 1\n[[region]]\nname = \"b, c\"\nx = 2\n";
+        assert_eq!(locate(text, "region[b, c].x"), Some(6));
+        assert_eq!(locate(text, "region[1].x"), Some(6));
+        assert_eq!(locate(text, "region[a].x"), Some(3));
+    }
 }

@@ -1,6 +1,6 @@
 //! Reading a case file and applying `--set key=value` overrides.
 
-use super::error::{line_of, split_path, InputError, PathPart};
+use super::error::{entry_name, line_of, split_path, InputError, PathPart};
 use super::schema::CaseFile;
 use std::path::Path;
 
@@ -21,8 +21,14 @@ const MAX_KEY_CHARS: usize = 256;
 
 /// Read a case file: a regular file of at most `MAX_CASE_BYTES`, in UTF-8.
 fn read_limited(path: &Path) -> Result<String, InputError> {
+    read_text_file(path, "case file")
+}
+
+/// Read an input file (`what`: "case file", "study file"): a regular file of at most
+/// `MAX_CASE_BYTES`, in UTF-8.
+pub(crate) fn read_text_file(path: &Path, what: &str) -> Result<String, InputError> {
     use std::io::Read;
-    let cannot = |e: String| InputError::new(path, None, format!("cannot read the case file: {e}"));
+    let cannot = |e: String| InputError::new(path, None, format!("cannot read the {what}: {e}"));
     let file = std::fs::File::open(path).map_err(|e| cannot(e.to_string()))?;
     let meta = file.metadata().map_err(|e| cannot(e.to_string()))?;
     if !meta.is_file() {
@@ -31,7 +37,7 @@ fn read_limited(path: &Path) -> Result<String, InputError> {
     let mut bytes = Vec::new();
     file.take(MAX_CASE_BYTES + 1).read_to_end(&mut bytes).map_err(|e| cannot(e.to_string()))?;
     if bytes.len() as u64 > MAX_CASE_BYTES {
-        return Err(cannot(format!("it is larger than {} MiB; a case file is a few kB of TOML", MAX_CASE_BYTES >> 20)));
+        return Err(cannot(format!("it is larger than {} MiB; a {what} is a few kB of TOML", MAX_CASE_BYTES >> 20)));
     }
     String::from_utf8(bytes).map_err(|e| cannot(format!("stream did not contain valid UTF-8 ({e})")))
 }
@@ -79,7 +85,9 @@ pub fn parse_case_text(path: &Path, text: &str, overrides: &[String]) -> Result<
 
 /// Apply `key=value` overrides to a TOML document. Keys are dotted paths; entries of
 /// arrays of tables are indexed from 0 (`region[1].particles=320` or
-/// `region.1.particles=320`). Values are TOML values; anything that does not parse as
+/// `region.1.particles=320`) or named by their `name` (`region[TNT].particles=320`,
+/// `region[water, far].grading.growth=1.05`; quotes are optional, and needed only for a
+/// name that is a whole number). Values are TOML values; anything that does not parse as
 /// one is taken as a string (`detonation.model=artificial`).
 pub fn apply_overrides(path: &Path, text: &str, overrides: &[String]) -> Result<String, InputError> {
     let mut doc = text.parse::<toml_edit::DocumentMut>().map_err(|e| {
@@ -92,7 +100,7 @@ pub fn apply_overrides(path: &Path, text: &str, overrides: &[String]) -> Result<
         let shown: String =
             if o.chars().count() > 80 { format!("{}…", o.chars().take(80).collect::<String>()) } else { o.clone() };
         let bad = |msg: String| InputError::new(path, None, format!("--set {shown}: {msg}"));
-        let (key, value) = o.split_once('=').ok_or_else(|| bad("expected key=value".to_string()))?;
+        let (key, value) = split_assignment(o).ok_or_else(|| bad("expected key=value".to_string()))?;
         let (key, value) = (key.trim(), value.trim());
         if key.is_empty() {
             return Err(bad("empty key".to_string()));
@@ -112,7 +120,7 @@ pub fn apply_overrides(path: &Path, text: &str, overrides: &[String]) -> Result<
         let mut i = 0;
         loop {
             let PathPart::Key(k) = &parts[i] else {
-                return Err(bad(format!("unexpected index in {key}")));
+                return Err(bad(format!("unexpected index or name in {key}: it must follow the name of an array")));
             };
             let last = i + 1 == parts.len();
             if last {
@@ -120,18 +128,22 @@ pub fn apply_overrides(path: &Path, text: &str, overrides: &[String]) -> Result<
                 break;
             }
             if !table.contains_key(k) {
-                if matches!(parts[i + 1], PathPart::Index(_)) {
+                if matches!(parts[i + 1], PathPart::Index(_) | PathPart::Name(_)) {
                     return Err(bad(format!("the case has no `{k}` array to index")));
                 }
                 table.insert(k, toml_edit::Item::Table(toml_edit::Table::new()));
             }
             let item = table.get_mut(k).expect("just checked or inserted");
-            if let PathPart::Index(idx) = parts[i + 1] {
-                let len = item.as_array_of_tables().map(|a| a.len());
+            if let PathPart::Index(_) | PathPart::Name(_) = &parts[i + 1] {
                 let arr = item
                     .as_array_of_tables_mut()
                     .ok_or_else(|| bad(format!("`{k}` is not an array of tables ([[{k}]])")))?;
-                let n = len.unwrap_or(0);
+                let n = arr.len();
+                let idx = match &parts[i + 1] {
+                    PathPart::Index(idx) => *idx,
+                    PathPart::Name(name) => named_entry(arr, k, name).map_err(bad)?,
+                    PathPart::Key(_) => unreachable!("matched above"),
+                };
                 let t = arr
                     .get_mut(idx)
                     .ok_or_else(|| bad(format!("`{k}` has {n} entries; index {idx} is out of range")))?;
@@ -147,6 +159,51 @@ pub fn apply_overrides(path: &Path, text: &str, overrides: &[String]) -> Result<
         }
     }
     Ok(doc.to_string())
+}
+
+/// Split `key=value` at the first `=` outside brackets (a name in brackets may hold one:
+/// `gauge[R/a=2.5].x_m=0.25`).
+fn split_assignment(o: &str) -> Option<(&str, &str)> {
+    let mut depth = 0usize;
+    for (i, c) in o.char_indices() {
+        match c {
+            '[' => depth += 1,
+            ']' => depth = depth.saturating_sub(1),
+            '=' if depth == 0 => return Some((&o[..i], &o[i + 1..])),
+            _ => {}
+        }
+    }
+    None
+}
+
+/// The index of the entry of the array of tables `k` whose `name` is `name`; why not,
+/// where no entry or several have it.
+fn named_entry(arr: &toml_edit::ArrayOfTables, k: &str, name: &str) -> Result<usize, String> {
+    let found: Vec<usize> =
+        arr.iter().enumerate().filter(|(_, t)| entry_name(*t) == Some(name)).map(|(i, _)| i).collect();
+    match found[..] {
+        [i] => Ok(i),
+        [] => {
+            let names: Vec<String> = arr.iter().filter_map(|t| entry_name(t).map(|n| format!("`{n}`"))).collect();
+            Err(if names.is_empty() {
+                format!(
+                    "no `{k}` entry is named `{name}`: the entries of `{k}` have no names; give an index from 0 to {}",
+                    arr.len().saturating_sub(1)
+                )
+            } else {
+                format!(
+                    "no `{k}` entry is named `{name}`; the names are {} (or give an index from 0 to {})",
+                    names.join(", "),
+                    arr.len().saturating_sub(1)
+                )
+            })
+        }
+        _ => Err(format!(
+            "{} `{k}` entries are named `{name}` (entries {}); give an index instead",
+            found.len(),
+            found.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(", ")
+        )),
+    }
 }
 
 /// Read, override, parse and check a case.
@@ -274,7 +331,7 @@ fn path_on_line(text: &str, line: usize) -> Option<String> {
 }
 
 /// Dotted path (`region[1].x_max_m`) of the deepest key, value or table whose span holds `pos`.
-fn path_at(text: &str, pos: usize) -> Option<String> {
+pub(crate) fn path_at(text: &str, pos: usize) -> Option<String> {
     let doc = text.parse::<toml_edit::Document<String>>().ok()?;
     let mut best = None;
     walk(doc.as_table(), "", pos, &mut best);
@@ -351,6 +408,33 @@ mod tests {
         // closed arrays, brackets inside strings and comments, table headers
         let ok = "[a]\nx = [1, [2, 3],\n 4] # [\ns = \"[{\"\nl = '[' \n[[b]]\nm = \"\"\"\n[\n\"\"\"\n";
         assert_eq!(unclosed_bracket(ok), None);
+    }
+
+    #[test]
+    fn overrides_address_entries_by_name() {
+        let text = "[[region]]\nname = \"TNT\"\nx = 1\n[[region]]\nname = \"water, far\"\n[region.grading]\ng = 1\n\
+                    [[gauge]]\nname = \"R/a=2.5\"\nx = 0\n";
+        let by_index = apply_overrides(
+            Path::new("t.toml"),
+            text,
+            &["region[0].x=5".into(), "region[1].grading.g=2".into(), "gauge[0].x=3".into()],
+        )
+        .unwrap();
+        let by_name = apply_overrides(
+            Path::new("t.toml"),
+            text,
+            &["region[TNT].x=5".into(), "region[water, far].grading.g=2".into(), "gauge[\"R/a=2.5\"].x=3".into()],
+        )
+        .unwrap();
+        assert_eq!(by_name, by_index, "the same entries, the same text");
+        let e = apply_overrides(Path::new("t.toml"), text, &["region[water].x=1".into()]).unwrap_err();
+        assert!(e.message.contains("no `region` entry is named `water`; the names are `TNT`, `water, far`"), "{e}");
+        let twice = "[[region]]\nname = \"a\"\n[[region]]\nname = \"a\"\n";
+        let e = apply_overrides(Path::new("t.toml"), twice, &["region[a].x=1".into()]).unwrap_err();
+        assert!(e.message.contains("2 `region` entries are named `a` (entries 0, 1)"), "{e}");
+        let unnamed = "[[region]]\nx = 1\n";
+        let e = apply_overrides(Path::new("t.toml"), unnamed, &["region[a].x=1".into()]).unwrap_err();
+        assert!(e.message.contains("the entries of `region` have no names"), "{e}");
     }
 
     #[test]
