@@ -112,12 +112,17 @@ enum Command {
         /// Coarse resolutions: seconds instead of a minute (not the paper's resolution).
         #[arg(long)]
         quick: bool,
+        /// The study file: its jobs, their overrides and the claims' thresholds
+        /// [default: studies/liu2003.toml, or the copy built into undex where there is none].
+        #[arg(long, value_name = "FILE")]
+        study: Option<PathBuf>,
         /// Replace an existing output directory.
         #[arg(long, conflicts_with = "continue_study")]
         force: bool,
         /// Finish an earlier study in the output directory (an interrupted one, or one whose
         /// runs were damaged): keep each run that completed the case as it would be run now
-        /// (same --quick, same undex: summary.json provenance.case_sha256), resume each that
+        /// (same --quick, the same overrides in the study file, same undex: summary.json
+        /// provenance.case_sha256), resume each that
         /// has a checkpoint of that case, run the others again; then the report and figures.
         #[arg(long = "continue", id = "continue_study")]
         continue_study: bool,
@@ -435,7 +440,21 @@ pub fn main() -> i32 {
             eprintln!("undex: resuming {} from t = {:e} s (step {})", case.name(), ck.time(), ck.step());
             finish(&case, resume_case(&case, &mut out_dir, &opts, ck))
         }
-        Command::Reproduce { out, quick, force, continue_study, jobs, quiet } => {
+        Command::Reproduce { out, quick, study, force, continue_study, jobs, quiet } => {
+            // The study and every case it runs are checked before any directory is touched.
+            let (study, cases) = match crate::reproduce::prepare(study.as_deref(), quick) {
+                Ok(x) => x,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return crate::exit_code::EXIT_BAD_INPUT;
+                }
+            };
+            if study.builtin {
+                eprintln!(
+                    "undex: no {} here: running the copy of it built into undex",
+                    crate::reproduce::study::DEFAULT_STUDY
+                );
+            }
             let dir =
                 out.unwrap_or_else(|| PathBuf::from(if quick { "runs/reproduce-quick" } else { "runs/reproduce" }));
             // --continue on a missing or empty directory is a new study
@@ -456,6 +475,8 @@ pub fn main() -> i32 {
                 eprintln!("undex: --force keeps {}: undex did not write it", dir.join(f).display());
             }
             crate::reproduce::command(
+                &study,
+                cases,
                 &mut out_dir,
                 quick,
                 continue_study,

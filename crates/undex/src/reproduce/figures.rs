@@ -130,9 +130,11 @@ pub fn draw(dir: &Path, done: &[Done]) -> Result<Vec<Drawn>, String> {
         if let (Some(last), Ok(wave)) = (profs.last(), crate::analysis::slab::taylor_wave(&real.case).map(|(w, _)| w)) {
             let xs: Vec<f64> = (0..=2000).map(|k| x1 * k as f64 / 2000.0).collect();
             let ex: Vec<_> = xs.iter().map(|&x| wave.sample(x, last.time)).collect();
-            // The same slab at h = 2 Δx, drawn over it when that run is in the study.
-            let h2 = find(done, super::H2_STUDY, "real")
-                .and_then(|d| profiles(d).ok())
+            // The same slab at h = 2 Δx (the study's first variant of the slab), drawn over it
+            // when that run is in the study.
+            let h2 = super::variants(done, "slab_detonation", "real")
+                .first()
+                .and_then(|(d, _)| profiles(d).ok())
                 .and_then(|p| p.into_iter().rev().find(|p| (p.time - last.time).abs() < 1e-9));
             let n_seed = &key(real)["particles_in_charge"];
             let panel = |y: String,

@@ -14,8 +14,9 @@ mod claims;
 mod figures;
 mod plan;
 mod report;
+pub mod study;
 
-use crate::case::{build::build_case, load::parse_case_text, Case};
+use crate::case::{build::build_case, error::InputError, load::parse_case_text, Case};
 use crate::output::dir::{Layout, OutputDir};
 use crate::run::{resume_case, run_case, RunOptions, RunOutcome, RunStatus};
 use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -26,107 +27,42 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
 
-/// The paper's three cases (embedded so `undex reproduce` works from any directory).
+pub use study::Job;
+
+/// The paper's three cases as they were when undex was built: the cases of the built-in
+/// copy of the default study (`study::read`), so `undex reproduce` works from any directory.
 pub const SLAB_DETONATION: &str = include_str!("../../../../cases/liu2003/tnt_slab_detonation/case.toml");
 pub const SLAB_IN_WATER: &str = include_str!("../../../../cases/liu2003/tnt_slab_in_water/case.toml");
 pub const SPHERE: &str = include_str!("../../../../cases/liu2003/tnt_sphere_137kg/case.toml");
 
-/// One run of the study.
-#[derive(Clone, Debug)]
-pub struct Job {
-    /// "slab_detonation", "slab_in_water", "sphere", or "slab_detonation_h2" (the slab
-    /// with h = 2 Δx, where the discrete kernel gradient is exact; see `H2_STUDY`).
-    pub study: &'static str,
-    /// "real" or "artificial".
-    pub model: &'static str,
-    pub case_path: &'static str,
-    pub case_text: &'static str,
-    pub overrides: Vec<String>,
-}
-
-impl Job {
-    pub fn label(&self) -> String {
-        format!("{}/{}", self.study, self.model)
-    }
-}
-
-/// Coarse versions of the cases for `--quick` (seconds in all; for tests and a first look).
-fn quick_overrides(study: &str) -> Vec<String> {
-    match study {
-        "slab_detonation" => vec!["region[0].particles=400".into(), "time.output_interval_s=2e-6".into()],
-        "slab_in_water" => vec![
-            "region[0].particles=100".into(),
-            "region[1].grading.first_spacing_m=1e-3".into(),
-            "region[1].grading.growth=1.04".into(),
-            "region[1].grading.max_spacing_m=1e-2".into(),
-            "time.end_s=4e-4".into(),
-            "time.output_times_s=[2e-5, 1e-4]".into(),
-        ],
-        "sphere" => vec![
-            "region[0].particles=50".into(),
-            "region[1].grading.first_spacing_m=5.4347e-3".into(),
-            "region[1].grading.growth=1.04".into(),
-            "region[1].grading.max_spacing_m=0.05".into(),
-            "region[2].grading.first_spacing_m=0.05".into(),
-            "region[2].grading.max_spacing_m=0.05".into(),
-            "region[3].grading.first_spacing_m=0.05".into(),
-            "time.end_s=4e-3".into(),
-            "time.output_times_s=[1e-4, 1e-3]".into(),
-        ],
-        _ => Vec::new(),
-    }
-}
-
-/// The slab detonation once more with h = 2 Δx instead of the seed's 1.5 Δx, and the
-/// β-burn. At 1.5 Δx the 1D cubic-spline gradient of a linear field on a uniform lattice
-/// is 80/81 of the exact one, and that 1.2 % error is enough to turn the CJ detonation
-/// into a weak one (front peak 0.85 p_CJ); at 2 Δx the lattice sum is exact, and the
-/// β-burn keeps the front from piling up a spike when the burn is programmed slower than
-/// the scheme's own CJ speed (docs/validation.md §3). 2000 particles keep it to seconds.
-pub const H2_STUDY: &str = "slab_detonation_h2";
-
-/// The seven runs: the paper's three cases in both models, and the slab at h = 2 Δx.
-pub fn jobs(quick: bool) -> Vec<Job> {
-    let cases: [(&'static str, &'static str, &'static str); 3] = [
-        ("slab_detonation", "cases/liu2003/tnt_slab_detonation/case.toml", SLAB_DETONATION),
-        ("slab_in_water", "cases/liu2003/tnt_slab_in_water/case.toml", SLAB_IN_WATER),
-        ("sphere", "cases/liu2003/tnt_sphere_137kg/case.toml", SPHERE),
-    ];
-    let mut out = Vec::new();
-    // Longest runs first, so the workers finish together.
-    for (study, path, text) in cases.into_iter().rev() {
-        for model in ["real", "artificial"] {
-            let mut overrides = vec![format!("detonation.model={model}")];
-            if quick {
-                overrides.extend(quick_overrides(study));
+/// Check every run's case (the study's overrides applied) before anything runs; a case
+/// the study's overrides break is blamed on the study file's field that holds them.
+fn build_cases(st: &study::Study) -> Result<Vec<Case>, InputError> {
+    let build = |j: &Job, overrides: &[String]| {
+        parse_case_text(&j.case_path, &j.case_text, overrides).and_then(|(t, f)| build_case(&j.case_path, t, f))
+    };
+    let mut cases = Vec::new();
+    for j in &st.jobs {
+        match build(j, &j.overrides) {
+            Ok(c) => cases.push(c),
+            Err(e) => {
+                // The overrides as they are without --quick: are the quick ones to blame?
+                let full = &j.overrides[..j.overrides.len() - j.quick_overrides];
+                let part = if j.quick_overrides > 0 && build(j, full).is_ok() { "quick" } else { "set" };
+                let field = format!("{}.{part}", j.field);
+                let mut err = InputError::new(
+                    &st.path,
+                    Some(&field),
+                    format!("the case of {} as the study runs it is refused: {e}", j.label()),
+                );
+                if !st.builtin {
+                    err.line = crate::case::error::locate(&st.text, &field);
+                }
+                return Err(err);
             }
-            if study == "slab_detonation" && model == "artificial" {
-                // The paper shows the artificial slab only at t = 0 (its constant-volume
-                // state, the dotted lines of Figs. 1–2); later its free end expands into
-                // vacuum, where h grows without bound and the run gets slow.
-                overrides.push("time.end_s=2e-6".into());
-            }
-            out.push(Job { study, model, case_path: path, case_text: text, overrides });
         }
     }
-    let particles = if quick { 400 } else { 2000 };
-    let mut overrides = vec![
-        "detonation.model=real".to_string(),
-        "detonation.burn=ramp_beta".into(),
-        "scheme.h_factor=2.0".into(),
-        format!("region[0].particles={particles}"),
-    ];
-    if quick {
-        overrides.push("time.output_interval_s=2e-6".into());
-    }
-    out.push(Job {
-        study: H2_STUDY,
-        model: "real",
-        case_path: "cases/liu2003/tnt_slab_detonation/case.toml",
-        case_text: SLAB_DETONATION,
-        overrides,
-    });
-    out
+    Ok(cases)
 }
 
 /// A finished run.
@@ -137,9 +73,21 @@ pub struct Done {
     pub dir: PathBuf,
 }
 
-/// Run the whole study into the claimed directory `out_dir`; with `continue_study`, keep
-/// and resume what an earlier study there left (see `plan`). Returns the process exit code.
+/// Read the study (`study_file`, or the default; see `study::read`) and check every
+/// run's case, before any output directory is touched.
+pub fn prepare(study_file: Option<&Path>, quick: bool) -> Result<(study::Study, Vec<Case>), InputError> {
+    let st = study::read(study_file, quick)?;
+    let cases = build_cases(&st)?;
+    Ok((st, cases))
+}
+
+/// Run the study `st` (its cases checked: `cases`) into the claimed directory `out_dir`;
+/// with `continue_study`, keep and resume what an earlier study there left (see `plan`).
+/// Returns the process exit code.
+#[allow(clippy::too_many_arguments)]
 pub fn command(
+    st: &study::Study,
+    cases: Vec<Case>,
     out_dir: &mut OutputDir,
     quick: bool,
     continue_study: bool,
@@ -148,19 +96,7 @@ pub fn command(
     interrupt: Option<crate::run::InterruptFlag>,
 ) -> i32 {
     let start = Instant::now();
-    let all = jobs(quick);
-    // Check every case before running anything.
-    let mut cases = Vec::new();
-    for j in &all {
-        let path = Path::new(j.case_path);
-        match parse_case_text(path, j.case_text, &j.overrides).and_then(|(t, f)| build_case(path, t, f)) {
-            Ok(c) => cases.push(c),
-            Err(e) => {
-                eprintln!("error: {e}");
-                return crate::exit_code::EXIT_BAD_INPUT;
-            }
-        }
-    }
+    let all = &st.jobs;
     // Every case is good: only now does an earlier study's output go.
     if let Err(e) = out_dir.begin("reproduce") {
         eprintln!("error: {}: cannot replace the earlier outputs: {e}", out_dir.path().display());
@@ -272,9 +208,14 @@ pub fn command(
     let interrupted = done.iter().find(|d| matches!(d.outcome.status, RunStatus::Interrupted(_)));
     if let Some(d) = interrupted {
         eprintln!(
-            "undex: reproduce interrupted ({} and any other unfinished run keep a checkpoint); finish the study with: undex reproduce --continue{} --out {}",
+            "undex: reproduce interrupted ({} and any other unfinished run keep a checkpoint); finish the study with: undex reproduce --continue{}{} --out {}",
             d.job.label(),
             if quick { " --quick" } else { "" },
+            if st.builtin || st.path == Path::new(study::DEFAULT_STUDY) {
+                String::new()
+            } else {
+                format!(" --study {}", st.path.display())
+            },
             out.display()
         );
         if let RunStatus::Interrupted(sig) = d.outcome.status {
@@ -283,7 +224,7 @@ pub fn command(
     }
     let failed: Vec<&Done> = done.iter().filter(|d| matches!(d.outcome.status, RunStatus::Failed(_))).collect();
     let run_time = start.elapsed().as_secs_f64();
-    match report::write(out, &done, quick, run_time, workers) {
+    match report::write(out, st, &done, quick, run_time, workers) {
         Ok(summary) => {
             print_screen_summary(&summary, out);
             if !failed.is_empty() {
@@ -328,6 +269,18 @@ fn job_dir(out: &Path, job: &Job) -> PathBuf {
 
 pub(crate) fn find<'a>(done: &'a [Done], study: &str, model: &str) -> Option<&'a Done> {
     done.iter().find(|d| d.job.study == study && d.job.model == model)
+}
+
+/// The runs of the variants of the job `of` in `model`, in the study's order, with
+/// their labels.
+pub(crate) fn variants<'a>(done: &'a [Done], of: &str, model: &str) -> Vec<(&'a Done, &'a str)> {
+    done.iter()
+        .filter(|d| d.job.model == model)
+        .filter_map(|d| match &d.job.variant_of {
+            Some((o, label)) if o == of => Some((d, label.as_str())),
+            _ => None,
+        })
+        .collect()
 }
 
 pub(crate) fn key(d: &Done) -> &Value {

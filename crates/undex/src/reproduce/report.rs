@@ -1,7 +1,8 @@
 //! report.md and summary.json of `undex reproduce`.
 
 use super::claims::{agreement_distance, evaluate, ratios};
-use super::{find, key, Done};
+use super::study::Study;
+use super::{find, key, variants, Done};
 use crate::output::write_atomic;
 use serde_json::{json, Value};
 use std::fmt::Write as _;
@@ -234,9 +235,16 @@ fn reasons(w: &mut String, claims: &[Value], quick: bool) {
 }
 
 /// Write the report and the summary; returns the summary.
-pub fn write(dir: &Path, done: &[Done], quick: bool, run_time: f64, workers: usize) -> Result<Value, String> {
+pub fn write(
+    dir: &Path,
+    study: &Study,
+    done: &[Done],
+    quick: bool,
+    run_time: f64,
+    workers: usize,
+) -> Result<Value, String> {
     let figures = super::figures::draw(dir, done)?;
-    let claims = evaluate(done);
+    let claims = evaluate(done, &study.claims);
     let mut md = String::new();
     let w = &mut md;
     let _ = writeln!(w, "# undex: reproduction of Liu, Liu, Lam & Zong (2003)\n");
@@ -277,10 +285,11 @@ pub fn write(dir: &Path, done: &[Done], quick: bool, run_time: f64, workers: usi
     let _ = writeln!(w, "\n## Key numbers against references\n");
     let _ =
         writeln!(w, "| quantity | undex | reference | difference | source of the reference |\n|---|---|---|---|---|");
-    for (study, setup) in [("slab_detonation", "h = 1.5 Δx (seed)"), (super::H2_STUDY, "h = 2 Δx, β-burn")] {
-        if let Some(d) = find(done, study, "real") {
-            slab_rows(w, d, setup);
-        }
+    if let Some(d) = find(done, "slab_detonation", "real") {
+        slab_rows(w, d, "h = 1.5 Δx (seed)");
+    }
+    for (d, label) in variants(done, "slab_detonation", "real") {
+        slab_rows(w, d, label);
     }
     if let Some(d) = find(done, "slab_detonation", "real") {
         let k = key(d);
@@ -308,23 +317,37 @@ pub fn write(dir: &Path, done: &[Done], quick: bool, run_time: f64, workers: usi
             rel(d.outcome.summary["conservation"]["relative_energy_change"].as_f64())
         );
     }
-    if let Some(d) = find(done, "slab_detonation", "artificial") {
+    // The paper's initial pressure of the artificial model: the study's claim has it.
+    let initial = study.claims.iter().find(|c| c.id == "artificial_initial_pressure");
+    if let Some((d, p0)) =
+        initial.and_then(|c| Some((find(done, &c.job, c.model.as_deref().unwrap_or("artificial"))?, c.reference_pa?)))
+    {
         let k = key(d);
         let _ = writeln!(
             w,
-            "| artificial model initial pressure [Pa] | {} | 8.3759e9 | {} | seed: JWL at ρ/ρ0 = 1 |",
+            "| artificial model initial pressure [Pa] | {} | {} | {} | seed: JWL at ρ/ρ0 = 1 |",
             g(&k["initial_pressure_max_pa"]),
-            pct(k["initial_pressure_max_pa"].as_f64().map(|p| p / 8.3759e9 - 1.0))
+            super::claims::num(p0),
+            pct(k["initial_pressure_max_pa"].as_f64().map(|p| p / p0 - 1.0))
         );
     }
     if let Some(d) = find(done, "slab_in_water", "artificial") {
         let k = &key(d)["interface_riemann"];
         let _ = writeln!(w, "| first water shock pressure (slab, artificial, {}) [Pa] | {} | {} | {} | exact Riemann problem products/water |", k["gauge"].as_str().unwrap_or("?"), g(&k["first_water_shock_pressure_pa"]), g(&k["contact_pressure_pa"]), pct(k["relative_error"].as_f64()));
     }
-    for study in ["slab_in_water", "sphere"] {
-        let q = ratios(done, study);
-        if let Some(dist) = agreement_distance(&q, 0.05) {
-            let _ = writeln!(w, "| {study}: models agree within 5 % beyond R/a | {dist} | 8–10 | — | paper |");
+    // How far out the models agree, within the tolerance of the study's far-field claim.
+    for name in ["slab_in_water", "sphere"] {
+        let Some(c) = study.claims.iter().find(|c| c.id == "far_field_agreement" && c.job == name) else {
+            continue;
+        };
+        let tol = c.threshold("tolerance_percent").value;
+        let q = ratios(done, name);
+        if let Some(dist) = agreement_distance(&q, tol / 100.0) {
+            let _ = writeln!(
+                w,
+                "| {name}: models agree within {} % beyond R/a | {dist} | 8–10 | — | paper |",
+                super::claims::num(tol)
+            );
         }
     }
 
@@ -452,6 +475,13 @@ pub fn write(dir: &Path, done: &[Done], quick: bool, run_time: f64, workers: usi
     for d in done {
         let _ = writeln!(w, "- {}: `{}`", d.job.label(), crate::provenance::sha256(&d.case.text));
     }
+    let _ = writeln!(
+        w,
+        "\nStudy file (its jobs, overrides and the claims' thresholds): `{}`{}, SHA-256 `{}`.",
+        study.path.display(),
+        if study.builtin { " (the copy built into undex)" } else { "" },
+        crate::provenance::sha256(&study.text)
+    );
     write_atomic(&dir.join("report.md"), md.as_bytes()).map_err(|e| e.to_string())?;
     let summary = json!({
         "undex_version": env!("CARGO_PKG_VERSION"),
@@ -461,6 +491,11 @@ pub fn write(dir: &Path, done: &[Done], quick: bool, run_time: f64, workers: usi
         "workers": workers,
         "machine": crate::machine::describe(),
         "provenance": crate::provenance::describe(None),
+        "study": {
+            "path": study.path.display().to_string(),
+            "builtin": study.builtin,
+            "sha256": crate::provenance::sha256(&study.text),
+        },
         "claims": claims,
         "runs": runs,
         "figures": figures
