@@ -269,6 +269,8 @@ fn set_errors_are_refused_with_a_clear_message() {
         (&one_region, "novalue", &["--set novalue", "expected key=value"]),
         (&one_region, "region[5].x_min_m=1", &["--set region[5].x_min_m=1", "region", "index 5 is out of range"]),
         (&one_region, "region.5.x_min_m=1", &["index 5 is out of range"]),
+        (&slab, "region[water].particles=1", &["no `region` entry is named `water`; the names are `TNT`"]),
+        (&slab, "region[TNT]=1", &["a whole table cannot be replaced"]),
         (&one_region, "=1", &["empty key"]),
         (&one_region, "region[0]=1", &["a whole table cannot be replaced"]),
         (&one_region, "case.name.x=1", &["`name` is a value"]),
