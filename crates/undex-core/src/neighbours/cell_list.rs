@@ -32,6 +32,10 @@ pub struct CellList<const D: usize> {
     sorted_h: Vec<f64>,
     cell_of: Vec<u32>,
     fill: Vec<u32>,
+    /// The largest smoothing length of the last update \[m\].
+    h_max: f64,
+    /// Absolute slack of the block's distance tests \[m\] (`for_each_in_block`).
+    slack: f64,
 }
 
 impl<const D: usize> Default for CellList<D> {
@@ -48,6 +52,8 @@ impl<const D: usize> Default for CellList<D> {
             sorted_h: Vec::new(),
             cell_of: Vec::new(),
             fill: Vec::new(),
+            h_max: 0.0,
+            slack: 0.0,
         }
     }
 }
@@ -74,13 +80,24 @@ impl<const D: usize> CellList<D> {
         Some(idx)
     }
 
-    /// Visit (as positions in `sorted`) every particle in the block of cells within
-    /// `span` cells of `centre` along each axis, in increasing cell index.
+    /// Visit (as positions in `sorted`) every particle in a cell of the block within
+    /// `span` cells of p's cell along each axis that can hold a point closer to `p` than
+    /// `radius`, in increasing cell index. A row (a run of cells along the first axis)
+    /// farther than `radius` from p across the other axes is skipped, and each row is
+    /// clipped along the first axis to the cells within reach: in 3D this leaves about
+    /// half of the 5³ cells. Only candidates that would fail the distance test are
+    /// dropped, so what passes, and in which order, is unchanged.
     #[inline(always)]
-    fn for_each_in_block<F: FnMut(usize)>(&self, centre: [isize; D], mut f: F) {
+    fn for_each_in_block<F: FnMut(usize)>(&self, p: &[f64; D], radius: f64, mut f: F) {
+        let centre = self.coords(p);
         let (span, width) = (self.span, 2 * self.span + 1);
         let rows = (width as usize).pow(D as u32 - 1);
-        // The row's extent along the first axis, clipped to the grid.
+        let e = self.cell_size;
+        // Slack for round-off between a particle's binning and the cell bounds below,
+        // so that a candidate on a cell face is never dropped.
+        let radius = radius + self.slack;
+        let r2 = radius * radius;
+        // The block's extent along the first axis, clipped to the grid.
         let lo = (centre[0] - span).max(0);
         let hi = (centre[0] + span).min(self.dims[0] as isize - 1);
         if lo > hi {
@@ -91,15 +108,30 @@ impl<const D: usize> CellList<D> {
             let mut rem = b;
             // Offsets −span..=span per axis; the last axis varies slowest, so rows are
             // visited in increasing linear index.
-            for ck in c.iter_mut().skip(1) {
-                *ck += (rem % width as usize) as isize - span;
+            let mut d2 = 0.0;
+            for k in 1..D {
+                c[k] += (rem % width as usize) as isize - span;
                 rem /= width as usize;
+                // Distance from p to the row's cells along axis k.
+                let (face_lo, face_hi) = (self.origin[k] + c[k] as f64 * e, self.origin[k] + (c[k] + 1) as f64 * e);
+                let d = (face_lo - p[k]).max(p[k] - face_hi).max(0.0);
+                d2 += d * d;
             }
-            c[0] = lo;
+            if d2 >= r2 {
+                continue;
+            }
+            // The cells along the first axis that reach within √(r² − d²) of p.
+            let half_width = (r2 - d2).sqrt();
+            let first_cell = (((p[0] - half_width - self.origin[0]) / e).floor() as isize).max(lo);
+            let last_cell = (((p[0] + half_width - self.origin[0]) / e).floor() as isize).min(hi);
+            if first_cell > last_cell {
+                continue;
+            }
+            c[0] = first_cell;
             let Some(first) = self.linear(&c) else {
                 continue;
             };
-            let last = first + (hi - lo) as usize;
+            let last = first + (last_cell - first_cell) as usize;
             for t in self.cell_start[first] as usize..self.cell_start[last + 1] as usize {
                 f(t);
             }
@@ -141,6 +173,11 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
         }
         self.origin = lo;
         self.cell_size = size;
+        self.h_max = h_max;
+        // Round-off in a coordinate is a few ulps of the grid's extent; 1e-9 of it is
+        // far above that and far below a cell.
+        let extent = (0..D).map(|k| lo[k].abs() + self.dims[k] as f64 * size).fold(0.0, f64::max);
+        self.slack = 1e-9 * extent;
         self.span = ((reach / size).ceil() as isize).max(1);
         let cells: usize = self.dims.iter().product();
         self.cell_start.clear();
@@ -172,7 +209,7 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
 
     fn for_each_neighbour<F: FnMut(usize)>(&self, x: &[[f64; D]], h: &[f64], i: usize, mut f: F) {
         let (hs, xi, hi) = (self.half_support, &x[i], h[i]);
-        self.for_each_in_block(self.coords(xi), |t| {
+        self.for_each_in_block(xi, hs * (hi + self.h_max), |t| {
             let j = self.sorted[t] as usize;
             if within_pair_reach(xi, &self.sorted_x[t], hs * (hi + self.sorted_h[t])) && j != i {
                 f(j);
@@ -187,7 +224,7 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
         let (hs, xi, hi) = (self.half_support, &x[i], h[i]);
         let before = before.unwrap_or(usize::MAX);
         let mut k = 0;
-        self.for_each_in_block(self.coords(xi), |t| {
+        self.for_each_in_block(xi, hs * (hi + self.h_max), |t| {
             let j = self.sorted[t];
             let within = within_pair_reach(xi, &self.sorted_x[t], hs * (hi + self.sorted_h[t]));
             let wanted = if before == usize::MAX { j as usize != i } else { j as usize > i || (j as usize) < before };
@@ -201,7 +238,7 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
 
     fn for_each_covering<F: FnMut(usize)>(&self, x: &[[f64; D]], h: &[f64], p: &[f64; D], mut f: F) {
         let two_hs = 2.0 * self.half_support;
-        self.for_each_in_block(self.coords(p), |t| {
+        self.for_each_in_block(p, two_hs * self.h_max, |t| {
             let j = self.sorted[t] as usize;
             if within_pair_reach(p, &x[j], two_hs * h[j]) {
                 f(j);
