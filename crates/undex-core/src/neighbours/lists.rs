@@ -19,7 +19,9 @@ pub struct NeighbourLists {
     /// Index of the first particle the lists are for, within the searched set.
     offset: usize,
     /// The largest real entry (below `offset + n`) in the lists of particles 0..=i, a
-    /// running maximum (`first_reaching`).
+    /// running maximum (`first_reaching`). 1D only: the pairwise loop that needs it
+    /// runs only in 1D, and in 3D the extra pass over the lists cost a few per cent of
+    /// the build.
     reach: Vec<u32>,
 }
 
@@ -53,21 +55,33 @@ impl NeighbourLists {
                 true
             } else {
                 let end = offset + n;
-                self.reach.resize(n, 0);
-                self.counts
-                    .par_iter_mut()
-                    .zip(self.slots.par_chunks_mut(stride))
-                    .zip(self.reach.par_iter_mut())
-                    .enumerate()
-                    .with_min_len(crate::engine::chunk(n))
-                    .map(|(i, ((c, slots), reach))| {
-                        let k = search.collect_neighbours(x, h, offset + i, half.then_some(offset), slots);
-                        *c = k as u32;
-                        let real = slots[..k.min(stride)].iter().map(|&j| j as usize).filter(|&j| j < end);
-                        *reach = real.fold(offset + i, usize::max) as u32;
-                        k > stride
-                    })
-                    .reduce(|| false, |a, b| a || b)
+                let track_reach = D == 1;
+                self.reach.resize(if track_reach { n } else { 0 }, 0);
+                let fill = |i: usize, c: &mut u32, slots: &mut [u32]| {
+                    let k = search.collect_neighbours(x, h, offset + i, half.then_some(offset), slots);
+                    *c = k as u32;
+                    k
+                };
+                let counts = self.counts.par_iter_mut().zip(self.slots.par_chunks_mut(stride));
+                if track_reach {
+                    counts
+                        .zip(self.reach.par_iter_mut())
+                        .enumerate()
+                        .with_min_len(crate::engine::chunk(n))
+                        .map(|(i, ((c, slots), reach))| {
+                            let k = fill(i, c, slots);
+                            let real = slots[..k.min(stride)].iter().map(|&j| j as usize).filter(|&j| j < end);
+                            *reach = real.fold(offset + i, usize::max) as u32;
+                            k > stride
+                        })
+                        .reduce(|| false, |a, b| a || b)
+                } else {
+                    counts
+                        .enumerate()
+                        .with_min_len(crate::engine::chunk(n))
+                        .map(|(i, (c, slots))| fill(i, c, slots) > stride)
+                        .reduce(|| false, |a, b| a || b)
+                }
             };
             if !overflow {
                 break;
@@ -87,6 +101,7 @@ impl NeighbourLists {
     /// The first particle (as a set entry) whose list holds a real entry at or after set
     /// entry `b`, i.e. where the pairs with a partner from `b` on begin; `b` itself when
     /// no earlier particle has one.
+    /// 1D lists only.
     pub fn first_reaching(&self, b: usize) -> usize {
         let i = b - self.offset;
         self.offset + self.reach[..i].partition_point(|&m| (m as usize) < b)
