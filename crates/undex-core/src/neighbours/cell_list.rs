@@ -3,6 +3,8 @@
 //! Cells have edge κ·h_max/2, so every neighbour of a particle lies within two cells of
 //! its own along each axis: a block of 5^D cells, (5/2)³ = 15.6 (κh_max)³ in 3D against
 //! 27 (κh_max)³ for 3^D cells of edge κ·h_max, about 40 % fewer candidates to test.
+//! Of that block a query visits only the cells within its reach (`for_each_in_block`),
+//! in 3D 2.5 times the volume of the reach sphere instead of 3.7.
 //! Particles are binned with a stable counting sort, so the visiting order
 //! (cells in lexicographic order, then particle index) depends on the positions alone.
 //! The cells along the first axis are consecutive, so each row of 5 cells of a block is
