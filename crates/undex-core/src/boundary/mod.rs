@@ -5,10 +5,13 @@
 //! frictionless wall) is modelled with mirror (ghost) particles: every particle within
 //! one kernel support of the plane is reflected through it, with the normal velocity
 //! reversed and all scalars copied. Ghosts are rebuilt at every evaluation and take part
-//! in the sums of real particles only.
+//! in the sums of real particles only. The outer end of a 1D run can instead be held at
+//! an external pressure, optionally absorbing (`OuterPressure`).
 
+mod outer_pressure;
 mod symmetry_plane;
 
+pub use outer_pressure::{layer_weights, OuterPressure, LAYER};
 pub use symmetry_plane::SymmetryPlane;
 
 /// A boundary of the fluid that acts on the particles.

@@ -30,7 +30,7 @@ mod rates;
 
 pub use interaction::InteractionSet;
 
-use crate::boundary::Boundary;
+use crate::boundary::{layer_weights, Boundary, OuterPressure, LAYER};
 use crate::conduction::PriceConductivity;
 use crate::detonation::Detonation;
 use crate::diagnostics::{FailedParticle, Failure, PhaseTimes, Totals};
@@ -230,6 +230,20 @@ pub struct Simulation<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> {
     evaluated: bool,
     times: PhaseTimes,
     pair_count: u64,
+    /// 1D: the outer end held at p∞, optionally absorbing (`boundary::OuterPressure`).
+    outer: Option<OuterBoundary>,
+}
+
+/// The outer pressure boundary of a run and the work it has done.
+#[derive(Clone, Copy, Debug)]
+struct OuterBoundary {
+    condition: OuterPressure,
+    /// V = Σ m/ρ \[m³\] (per unit area in planar runs) at the first evaluation.
+    initial_volume: Option<f64>,
+    /// The absorbing part's power −Z A u_n² \[W\] at the last evaluation, and its work
+    /// so far \[J\].
+    damping_power: f64,
+    damping_work: f64,
 }
 
 impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> {
@@ -309,7 +323,67 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
             evaluated: false,
             times: PhaseTimes::default(),
             pair_count: 0,
+            outer: None,
         }
+    }
+
+    /// Hold the outer (largest-x) end of a 1D run at an external pressure, optionally
+    /// absorbing (`boundary::OuterPressure`). Before the first evaluation.
+    pub fn set_outer_pressure(&mut self, condition: OuterPressure) {
+        assert!(D == 1, "the outer pressure boundary is for 1D runs");
+        assert!(!self.evaluated && self.previous_clock.is_none(), "set the outer boundary before the first step");
+        self.outer = Some(OuterBoundary { condition, initial_volume: None, damping_power: 0.0, damping_work: 0.0 });
+    }
+
+    /// The work done on the particles by the outer pressure boundary since the first
+    /// evaluation \[J\] (per unit area in planar runs): −p∞ (V − V₀), V = Σ m/ρ, plus the
+    /// absorbing part's −∫ Z A u_n² dt. `None` without one. Valid after `evaluate`. A run
+    /// resumed from a checkpoint counts from where it resumed.
+    pub fn boundary_work(&self) -> Option<f64> {
+        let b = self.outer.as_ref()?;
+        let v0 = b.initial_volume?;
+        Some(-b.condition.pressure * (self.volume() - v0) + b.damping_work)
+    }
+
+    /// Σ m/ρ over the current full-step state \[m³\].
+    fn volume(&self) -> f64 {
+        self.current.iter().zip(&self.state.mass).map(|(s, m)| m / s.density).sum()
+    }
+
+    /// The outer boundary's part of the rates (after the pair sums, which read p − p∞):
+    /// p∞'s work back into each particle's energy, the absorbing force on the layer at the
+    /// outer end (`boundary::layer_weights`); then the interaction set gets the full
+    /// pressures back (for gauges).
+    fn outer_rates(&mut self) {
+        let Some(b) = self.outer.as_mut() else { return };
+        let p_inf = b.condition.pressure;
+        if p_inf != 0.0 {
+            for (r, s) in self.rates.iter_mut().zip(&self.current) {
+                r.specific_energy += p_inf * r.density / (s.density * s.density);
+            }
+        }
+        b.damping_power = 0.0;
+        if b.condition.impedance > 0.0 {
+            if let Some(last) = self.current.len().checked_sub(1) {
+                let s = &self.current[last];
+                let (x, m) = (&self.state.position[last], self.state.mass[last]);
+                let thickness = self.geometry.coordinate_volume(x, m, s.density);
+                // the area of the end: m/(ρ Δ)
+                let area = m / (s.density * thickness);
+                let mut w = [0.0; LAYER];
+                let layer = layer_weights(thickness, s.smoothing_length, &mut w).min(last + 1);
+                let u_b: f64 = (0..layer).map(|l| w[l] * self.current[last - l].velocity[0]).sum();
+                let force = -b.condition.impedance * u_b * area;
+                for (l, wl) in w.iter().enumerate().take(layer) {
+                    self.rates[last - l].acceleration[0] += force * wl / self.state.mass[last - l];
+                }
+                b.damping_power = force * u_b;
+            }
+        }
+        if b.initial_volume.is_none() {
+            b.initial_volume = Some(self.current.iter().zip(&self.state.mass).map(|(s, m)| m / s.density).sum());
+        }
+        self.set.refresh_fields(&self.current);
     }
 
     pub fn geometry(&self) -> &G {
@@ -419,10 +493,14 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
                 lap(&mut self.times.predict_eos, &mut clock);
             }
         }
+        if let Some(b) = &self.outer {
+            b.condition.take_off(&mut self.set);
+        }
         if D == 1 && self.scheme.riemann.is_some_and(|r| r.limiter != Limiter::FirstOrder) {
             gradients::compute(&self.geometry, &self.lists, &mut self.set, self.current.len());
         }
         let totals = rates::compute(&self.geometry, &self.lists, &self.scheme, &self.set, &mut self.rates);
+        self.outer_rates();
         lap(&mut self.times.rates, &mut clock);
         self.pair_count += totals.pairs;
         self.check_rates(&totals)?;
@@ -486,6 +564,9 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
             });
         std::mem::swap(&mut self.state.position, &mut self.previous_positions);
         std::mem::swap(&mut self.rates, &mut self.state.previous_rates);
+        if let Some(b) = self.outer.as_mut() {
+            b.damping_work += dt * b.damping_power;
+        }
         self.reflect_through_symmetry_planes();
         // This step's fields become the last good ones; the next evaluation writes into
         // the other buffer.
