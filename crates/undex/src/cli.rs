@@ -368,6 +368,9 @@ pub fn main() -> i32 {
                     println!("  description: {}", d.trim());
                 }
                 println!("  particles: {}", c.particle_count());
+                if let Some(note) = c.outer_boundary_note() {
+                    println!("  {note}");
+                }
                 for (i, r) in c.spec.regions.iter().enumerate() {
                     let name = r.name.as_deref().map(|n| format!(" ({n})")).unwrap_or_default();
                     match &r.shape {

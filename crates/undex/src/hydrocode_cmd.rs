@@ -96,6 +96,11 @@ pub fn setup(case: &Case, zone_m: Option<f64>, viscosity: ArtificialViscosity) -
         ends[b.side as usize] = match b.kind {
             BoundaryKind::Symmetry => End::Wall,
             BoundaryKind::Free => End::Free,
+            BoundaryKind::Pressure | BoundaryKind::NonReflecting => {
+                return Err(format!(
+                    "boundary[{i}]: the hydrocode has walls and free ends only, not \"pressure\" or \"non_reflecting\" ends"
+                ))
+            }
         };
     }
     let (mut nodes, mut velocity) = (vec![lo], Vec::new());

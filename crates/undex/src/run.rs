@@ -464,7 +464,7 @@ pub fn case_simulation<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>>(
     state: ParticleState<D>,
     fresh: bool,
 ) -> Simulation<D, G, S> {
-    Simulation::new(
+    let mut sim = Simulation::new(
         geometry,
         search,
         case.scheme.clone(),
@@ -474,7 +474,11 @@ pub fn case_simulation<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>>(
         Some(setup.bounds),
         state,
         fresh,
-    )
+    );
+    if let Some(outer) = setup.outer_pressure {
+        sim.set_outer_pressure(outer);
+    }
+    sim
 }
 
 /// A fresh simulation of a 1D case in `geometry` (benchmarks, tools).
@@ -704,7 +708,7 @@ fn run_with<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>>(
         (Some(fin), n) if n == 3 + D => {
             let e0 = initial[2] + initial[3];
             let e1 = fin[2] + fin[3];
-            json!({
+            let mut c = json!({
                 "initial": totals_json(&initial),
                 "final": totals_json(fin),
                 "relative_mass_change": (fin[0] - initial[0]) / initial[0],
@@ -714,7 +718,14 @@ fn run_with<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>>(
                 } else {
                     json!([1].into_iter().chain(4..3 + D).map(|k| fin[k] - initial[k]).collect::<Vec<_>>())
                 },
-            })
+            });
+            // An outer pressure boundary does work on the particles: the balance is
+            // E1 − E0 − W_b (momentum is not conserved: the outside pushes).
+            if let Some(w) = sim.boundary_work() {
+                c["boundary_work_j"] = json!(w);
+                c["relative_energy_balance"] = json!((e1 - e0 - w) / e0.abs().max(f64::MIN_POSITIVE));
+            }
+            c
         }
         _ => Value::Null,
     };

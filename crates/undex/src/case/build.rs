@@ -7,7 +7,7 @@ use super::error::{locate, InputError};
 use super::schema::*;
 use crate::materials::{build_material, library_material, reference_density};
 use std::path::{Path, PathBuf};
-use undex_core::boundary::Boundary;
+use undex_core::boundary::{Boundary, OuterPressure};
 use undex_core::conduction::PriceConductivity;
 use undex_core::detonation::{BurnRule, Detonation, Initiation};
 use undex_core::eos::EquationOfState;
@@ -54,6 +54,9 @@ pub struct Setup<const D: usize> {
     pub bounds: Bounds<D>,
     /// The bounding box of the initial particle set (in 1D: of the regions) \[m\].
     pub extent: Bounds<D>,
+    /// 1D: the outer end held at p∞, optionally absorbing (`[[boundary]]` kind
+    /// "pressure" or "non_reflecting"); `None` in 2D/3D.
+    pub outer_pressure: Option<OuterPressure>,
 }
 
 /// The case's setup in its dimension: the one place where the dimension is a value
@@ -148,6 +151,20 @@ impl Case {
             Layout::Line(s) => Ok(s),
             _ => Err(format!("this is available for 1D cases only; the case is {}D", self.dimension())),
         }
+    }
+
+    /// A line for `undex check` on the outer end of a 1D case held at p∞ (`None`
+    /// otherwise).
+    pub fn outer_boundary_note(&self) -> Option<String> {
+        let b = self.line().ok()?.outer_pressure?;
+        Some(if b.impedance > 0.0 {
+            format!(
+                "outer end: non-reflecting at p∞ = {} Pa (p_b = p∞ + Z u_n, Z = ρ∞ c∞ = {:.6e} Pa·s/m)",
+                b.pressure, b.impedance
+            )
+        } else {
+            format!("outer end: pressure boundary at p∞ = {} Pa (reflects waves inverted)", b.pressure)
+        })
     }
 }
 

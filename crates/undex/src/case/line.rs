@@ -1,10 +1,11 @@
 //! The particles of a 1D case (planar or spherical): regions as intervals, uniform or
-//! graded spacing, the two ends as symmetry planes or free, gauges on the line.
+//! graded spacing, the two ends as symmetry planes or free (the outer end also at an
+//! external pressure, optionally absorbing), gauges on the line.
 
 use super::build::{check_gauge_name, check_memory, detonation, region_state, Checker, Gauge, Setup};
 use super::error::InputError;
 use super::schema::*;
-use undex_core::boundary::{Boundary, SymmetryPlane};
+use undex_core::boundary::{Boundary, OuterPressure, SymmetryPlane};
 use undex_core::material::Material;
 use undex_core::particles::InitialParticle;
 use undex_core::Bounds;
@@ -236,8 +237,11 @@ pub(super) fn build(
     let mut hi = extent.1 + span;
     let mut boundaries = Vec::new();
     let mut seen = [false, false];
-    // A wall (symmetry plane) closes the outer end: an ambient pressure needs one.
+    // A wall (symmetry plane) or a pressure boundary closes the outer end: an ambient
+    // pressure needs one.
     let mut outer_wall = false;
+    let mut outer_pressure = None;
+    let mut min_symmetry = false;
     for (i, b) in spec.boundaries.iter().enumerate() {
         let f = |k: &str| format!("boundary[{i}].{k}");
         if b.axis.is_some_and(|a| a != Axis::X) {
@@ -249,6 +253,30 @@ pub(super) fn build(
         }
         seen[side] = true;
         let end = if b.side == Side::Min { extent.0 } else { extent.1 };
+        let name = match b.kind {
+            BoundaryKind::Pressure => Some("pressure"),
+            BoundaryKind::NonReflecting => Some("non_reflecting"),
+            _ => None,
+        };
+        if let Some(name) = name {
+            if b.side != Side::Max {
+                return Err(ck.err(
+                    &f("side"),
+                    format!("a \"{name}\" boundary is the outer end of the material: give side = \"max\""),
+                ));
+            }
+            if let Some(p) = b.position_m {
+                if p != end {
+                    return Err(ck.err(
+                        &f("position_m"),
+                        format!(
+                            "a \"{name}\" boundary acts on the material's outer end ({end} m) and has no position \
+                             of its own; leave position_m out (got {p} m)"
+                        ),
+                    ));
+                }
+            }
+        }
         let pos = ck.finite(&f("position_m"), b.position_m.unwrap_or(end))?;
         let inside = match b.side {
             Side::Min => pos > extent.0 + 1e-12 * span,
@@ -274,6 +302,46 @@ pub(super) fn build(
                 }
             }
             BoundaryKind::Free => {}
+            BoundaryKind::Pressure => outer_pressure = Some(OuterPressure::pressure(ambient_pa)),
+            BoundaryKind::NonReflecting => {
+                // Z = ρ∞ c∞ of the outermost particle's initial state (the far water).
+                let last = particles.last().expect("a 1D case has particles");
+                let mat = &materials[last.material as usize];
+                let (_, c) = mat.eos.pressure_and_sound_speed(last.density, last.specific_energy);
+                let z = last.density * c;
+                if !(z.is_finite() && z > 0.0) {
+                    return Err(ck.err(
+                        &f("kind"),
+                        format!(
+                            "the absorbing condition needs the impedance ρ c of the outermost material \
+                             (\"{}\"), which is {z} kg/(m² s) there: not a positive number",
+                            mat.name
+                        ),
+                    ));
+                }
+                outer_pressure = Some(OuterPressure::non_reflecting(ambient_pa, z));
+            }
+        }
+        if b.kind == BoundaryKind::Symmetry && b.side == Side::Min {
+            min_symmetry = true;
+        }
+    }
+    if outer_pressure.is_some() {
+        outer_wall = true;
+        if !spherical && !min_symmetry {
+            return Err(ck.err(
+                "boundary",
+                "with a \"pressure\" or \"non_reflecting\" outer end the inner end must be a symmetry plane \
+                 ([[boundary]] kind = \"symmetry\", side = \"min\"): the pressure outside is taken off every \
+                 pressure of the sums, so a free inner end would also sit at p∞",
+            ));
+        }
+        if spec.domain.allow_gaps {
+            return Err(ck.err(
+                "domain.allow_gaps",
+                "a \"pressure\" or \"non_reflecting\" outer end takes p∞ off every pressure, so a vacuum gap \
+                 would hold p∞: leave gaps out with it",
+            ));
         }
     }
     if ambient_pa > 0.0 && !outer_wall {
@@ -282,7 +350,8 @@ pub(super) fn build(
             format!(
                 "the outer end is free (p = 0), which would send a rarefaction into water at p∞ = {ambient_pa} Pa; \
                  close it with a wall far away ([[boundary]] kind = \"symmetry\", side = \"max\", in a coarse \
-                 graded region: docs/case-files.md, section [ambient])"
+                 graded region) or hold it at p∞ (kind = \"pressure\" or \"non_reflecting\", side = \"max\"): \
+                 docs/case-files.md, section [ambient]"
             ),
         ));
     }
@@ -358,7 +427,7 @@ pub(super) fn build(
         )?),
     };
     let extent = Bounds { min: [extent.0], max: [extent.1] };
-    Ok((Setup { particles, detonation, boundaries, bounds, extent }, gauges))
+    Ok((Setup { particles, detonation, boundaries, bounds, extent, outer_pressure }, gauges))
 }
 
 #[cfg(test)]

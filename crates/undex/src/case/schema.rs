@@ -478,7 +478,10 @@ pub enum Side {
 #[serde(deny_unknown_fields)]
 pub struct BoundarySpec {
     /// "symmetry" (mirror particles: the seed's symmetric condition, a rigid
-    /// frictionless wall) or "free".
+    /// frictionless wall), "free", or (1D, the outer end, side "max") "pressure" (the
+    /// material's end has the ambient pressure p∞ of `[ambient]` outside, 0 without it)
+    /// or "non_reflecting" (that, plus the first-order absorbing condition
+    /// p_b = p∞ + ρ∞ c∞ u_n: `undex_core::boundary::OuterPressure`).
     pub kind: BoundaryKind,
     /// Which end of the particle set: "min" or "max" (along `axis`).
     pub side: Side,
@@ -493,6 +496,8 @@ pub struct BoundarySpec {
 pub enum BoundaryKind {
     Symmetry,
     Free,
+    Pressure,
+    NonReflecting,
 }
 
 #[derive(Debug, Clone, Deserialize)]

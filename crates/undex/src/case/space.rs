@@ -202,6 +202,12 @@ pub(super) fn build<const D: usize>(
     let mut seen = [[false; 2]; 3];
     for (i, b) in spec.boundaries.iter().enumerate() {
         let f = |k: &str| format!("boundary[{i}].{k}");
+        if matches!(b.kind, BoundaryKind::Pressure | BoundaryKind::NonReflecting) {
+            return Err(ck.err(
+                &f("kind"),
+                format!("\"pressure\" and \"non_reflecting\" boundaries are for 1D cases (the outer end); a {D}D case has \"symmetry\" or \"free\""),
+            ));
+        }
         let axis = match b.axis {
             Some(a) if a.index() < D => a.index(),
             Some(a) => {
@@ -329,5 +335,5 @@ pub(super) fn build<const D: usize>(
             || charges.iter().map(|i| format!("region[{i}]")).collect::<Vec<_>>().join(", "),
         )?),
     };
-    Ok((Setup { particles, detonation, boundaries, bounds, extent }, gauges))
+    Ok((Setup { particles, detonation, boundaries, bounds, extent, outer_pressure: None }, gauges))
 }
