@@ -11,7 +11,7 @@
 mod outer_pressure;
 mod symmetry_plane;
 
-pub use outer_pressure::{layer_weights, OuterPressure, LAYER};
+pub use outer_pressure::{free_surface_response, OuterPressure, LAYER};
 pub use symmetry_plane::SymmetryPlane;
 
 /// A boundary of the fluid that acts on the particles.

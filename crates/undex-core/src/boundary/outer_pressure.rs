@@ -2,37 +2,36 @@
 //! optionally absorbing the waves that reach it.
 //!
 //! **Pressure.** A free SPH end has vacuum beyond it: the particles within a kernel
-//! support of the end miss the neighbours outside and are pushed out by their own
-//! pressure. Here every pressure the pair sums read is p − p∞ (a background pressure
-//! taken off, as weakly compressible SPH does): the momentum equation of the continuum
-//! is unchanged (∇p∞ = 0) and the free end of the material then has exactly p∞ outside.
-//! A water column at p∞ at rest has p − p∞ = 0 and no velocity everywhere: its rates are
-//! exactly zero, whatever the kernel's deficiency near the end. The energy equation
-//! takes the work of the full pressure: each particle's energy rate gets back
-//! (p∞/ρ²) Dρ/Dt, the p∞ dV work the shifted sums left out (exact per particle in the
-//! density-weighted form, where the pressure term is (p/ρ²) Dρ/Dt; in the seed's form
-//! exact in the sum over particles). The energy of the particles then changes by the
-//! work of the outside, −p∞ ΔV with V = Σ m/ρ: Σ m (u + v²/2) + p∞ V is conserved by
-//! the semi-discrete equations (with continuity density).
+//! support of the end miss their neighbours outside, and the pair sums push them out
+//! with their own pressure. For each of these particles l (the end layer) the response
+//! G_l of its momentum sum to a uniform unit pressure (the acceleration −Σ_j μ_j
+//! (1/ρ_l² + 1/ρ_j²) ∂W_lj/∂x_l of the seed's form, −Σ_j 2 μ_j/(ρ_l ρ_j) ∂W_lj/∂x_l of the
+//! density-weighted one, over its actual neighbours) is what that missing outside would
+//! have cancelled; the boundary adds −p_b G_l. A uniform state at p_b is then in
+//! equilibrium exactly (its sums give p_b G_l, by linearity), whatever the kernel's
+//! deficiency near the end: the outermost particles feel p_b outside instead of vacuum,
+//! spread over the layer as SPH spreads a free surface's force. Nothing changes away from
+//! the end. The boundary's work on the particles, Σ_l m_l (−p_b G_l) v_l = −p_b dV/dt
+//! (dV/dt = Σ_l m_l G_l v_l, the end's volume flux as the sums see it), is counted.
 //!
 //! **Absorbing (non-reflecting).** The first-order absorbing condition of Engquist &
 //! Majda (Math. Comp. 31, 1977, 629–651) for the 1D wave equation, ∂p/∂t + c ∂p/∂x = 0
 //! at the outer end, is, with the outgoing characteristic p' = Z u of linear acoustics,
 //! the impedance (dashpot) condition p_b = p∞ + Z u_n, Z = ρ∞ c∞: the "transmitting" or
 //! "viscous" boundary of Lagrangian hydrocodes and finite elements (Lysmer & Kuhlemeyer,
-//! J. Eng. Mech. Div. ASCE 95, 1969, 859–877; LS-DYNA's non-reflecting boundary). The
-//! excess p_b − p∞ = Z u_b acts on the particles within a kernel support of the end as
-//! the force −Z u_b A w_l (A: the area of the end, 1 per unit area in planar runs, 4π r²
-//! in spherical ones), shared among them as SPH shares a free surface's pressure force:
-//! w_l ∝ Σ_k |w'((l + k) Δ/h)| over the k ≥ 1 missing neighbours of the l-th particle from
-//! the end, on the lattice of the outermost particle (thickness Δ, smoothing length h),
-//! Σ w_l = 1; u_b = Σ w_l u_l. Its work −Z A u_b² ≤ 0 leaves the run and is counted. (On
-//! the outermost particle alone it reflected 2.3 % of a weak pulse, shared among the layer 0.6 %:
-//! docs/validation.md.) In 1D planar acoustics it absorbs exactly; a shock (U > c) is absorbed up to
-//! the mismatch of ρ0 U and ρ c. For a spherical wave the impedance at radius r is
-//! ρc · ikr/(1 + ikr): ρc is its leading order at kr ≫ 1, and the part of the wave with
-//! kr ~ 1 (the long tail behind a charge's shock, the bubble's slow breathing) is
-//! reflected, weakly, by the first-order condition.
+//! J. Eng. Mech. Div. ASCE 95, 1969, 859–877; LS-DYNA's non-reflecting boundary). Here
+//! u_n = u_b = Σ_l m_l G_l v_l / Σ_l m_l G_l, the layer's velocity weighted as its share
+//! of the surface force, so that the absorbing part's work is −Z A u_b² ≤ 0 (A = Σ_l m_l
+//! G_l, the end's area as the sums see it: 1 per unit area in planar runs, ≈ 4π r² in
+//! spherical ones). In 1D planar acoustics it absorbs exactly; a shock (U > c) is absorbed
+//! up to the mismatch of ρ0 U and ρ c. For a spherical wave the impedance at radius r is
+//! ρc · ikr/(1 + ikr): ρc is its leading order at kr ≫ 1 only. The part of the flow with
+//! kr ≲ 1 (the near field of a breathing bubble, incompressible, whose outflow is
+//! ≈ V̇/(4π r²)) meets too stiff a boundary: p_b − p∞ = ρc V̇/(4π r_b²) instead of the
+//! near field's ρ V̈/(4π r_b) (docs/validation.md).
+
+use crate::engine::{Formulation, InteractionSet};
+use crate::geometry::Geometry;
 
 /// The outer (largest-x) end of a 1D run: the external pressure and, optionally, the
 /// impedance of the absorbing condition.
@@ -66,52 +65,53 @@ impl OuterPressure {
     }
 }
 
-/// Most particles of the layer that shares the absorbing force (h up to 4 Δ).
+/// Most particles of the end layer (h up to about 4 Δ).
 pub const LAYER: usize = 8;
 
-/// The shares w_l (Σ = 1) of the absorbing force among the particles l = 0, 1, … from the
-/// outer end, for a lattice of spacing `thickness` \[m\] and smoothing length `h` \[m\]:
-/// the weights of the free-surface force of a uniform pressure (the cubic spline's
-/// gradients towards the missing neighbours). Returns how many are non-zero.
-pub fn layer_weights(thickness: f64, h: f64, w: &mut [f64; LAYER]) -> usize {
-    use crate::kernel::CubicSpline;
-    let q = thickness / h;
-    let mut count = 0;
-    let mut sum = 0.0;
-    for (l, wl) in w.iter_mut().enumerate() {
-        let mut s = 0.0;
-        let mut k = 1;
-        while ((l + k) as f64) * q < 2.0 {
-            s -= CubicSpline::shape_derivative((l + k) as f64 * q);
-            k += 1;
-        }
-        *wl = s;
-        sum += s;
-        if s > 0.0 {
-            count = l + 1;
-        }
+/// The end layer of a 1D interaction set and each particle's response to a uniform unit
+/// pressure, G_l \[m²/kg\] (outwards positive), l = 0 the outermost real particle: the
+/// particles within a kernel support of the outermost one, at most `LAYER`. Returns the
+/// layer's size.
+pub fn free_surface_response<const D: usize, G: Geometry<D>>(
+    geometry: &G,
+    formulation: Formulation,
+    set: &InteractionSet<D>,
+    n: usize,
+    out: &mut [f64; LAYER],
+) -> usize {
+    *out = [0.0; LAYER];
+    if n == 0 {
+        return 0;
     }
-    if sum > 0.0 {
-        w.iter_mut().for_each(|x| *x /= sum);
-    } else {
-        // h below Δ/2: the outermost particle alone
-        *w = [0.0; LAYER];
-        w[0] = 1.0;
-        count = 1;
-    }
-    count
-}
-
-impl OuterPressure {
-    /// Take p∞ off every pressure the pair sums read (real particles and ghosts), and
-    /// mark the entries that are now at rest without pressure as inactive.
-    pub(crate) fn take_off<const D: usize>(&self, set: &mut crate::engine::InteractionSet<D>) {
-        for (d, active) in set.data.iter_mut().zip(set.active.iter_mut()) {
-            d.p -= self.pressure;
-            d.p_over_rho2 = d.p * d.inv_rho * d.inv_rho;
-            *active = d.p != 0.0 || d.v.iter().any(|&c| c != 0.0);
+    let last = set.first_real + n - 1;
+    let x_end = set.x[last][0];
+    let mut layer = 0;
+    for (l, g_l) in out.iter_mut().enumerate().take(n) {
+        let a = last - l;
+        if x_end - set.x[a][0] >= geometry.support_radius(set.h[a]) {
+            break;
         }
+        let da = &set.data[a];
+        let mut g = 0.0;
+        // the set is sorted along x in 1D: the neighbours lie next to a
+        for b in a.saturating_sub(4 * LAYER)..set.len() {
+            if b == a {
+                continue;
+            }
+            let Some(pg) = geometry.pair_gradients(&set.x[a], &set.x[b], 0.5 * (set.h[a] + set.h[b])) else {
+                continue;
+            };
+            let db = &set.data[b];
+            let coefficient = match formulation {
+                Formulation::Standard => db.m * (da.inv_rho * da.inv_rho + db.inv_rho * db.inv_rho),
+                Formulation::DensityWeighted => 2.0 * db.m * da.inv_rho * db.inv_rho,
+            };
+            g -= coefficient * pg.grad_i[0];
+        }
+        *g_l = g;
+        layer = l + 1;
     }
+    layer
 }
 
 #[cfg(test)]
@@ -126,20 +126,5 @@ mod tests {
         assert_eq!(b.boundary_pressure(0.0), 1e5);
         assert!((b.boundary_pressure(2.0) - (1e5 + 3e6)).abs() < 1e-9);
         assert_eq!(OuterPressure::pressure(5.0).impedance, 0.0);
-    }
-
-    #[test]
-    fn the_layer_shares_add_up_and_follow_the_kernel_deficit() {
-        // Reference: h = 1.5 Δ, the missing neighbours at S = 2/3, 4/3 for the end
-        // particle and 4/3 for the next; w'(2/3) = −2/3, w'(4/3) = −2/9: shares 3/4, 1/4.
-        // Tolerance: round-off.
-        let mut w = [0.0; LAYER];
-        assert_eq!(layer_weights(1.0, 1.5, &mut w), 2);
-        assert!((w[0] - 0.75).abs() < 1e-14 && (w[1] - 0.25).abs() < 1e-14, "{w:?}");
-        assert_eq!(layer_weights(1.0, 3.0, &mut w), 5);
-        assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-14);
-        assert!(w.windows(2).all(|p| p[1] <= p[0]));
-        assert_eq!(layer_weights(1.0, 0.4, &mut w), 1);
-        assert_eq!(w[0], 1.0);
     }
 }

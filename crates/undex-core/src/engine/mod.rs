@@ -30,7 +30,7 @@ mod rates;
 
 pub use interaction::InteractionSet;
 
-use crate::boundary::{layer_weights, Boundary, OuterPressure, LAYER};
+use crate::boundary::{free_surface_response, Boundary, OuterPressure, LAYER};
 use crate::conduction::PriceConductivity;
 use crate::detonation::Detonation;
 use crate::diagnostics::{FailedParticle, Failure, PhaseTimes, Totals};
@@ -238,12 +238,12 @@ pub struct Simulation<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> {
 #[derive(Clone, Copy, Debug)]
 struct OuterBoundary {
     condition: OuterPressure,
-    /// V = Σ m/ρ \[m³\] (per unit area in planar runs) at the first evaluation.
-    initial_volume: Option<f64>,
-    /// The absorbing part's power −Z A u_n² \[W\] at the last evaluation, and its work
-    /// so far \[J\].
-    damping_power: f64,
-    damping_work: f64,
+    /// The boundary's power on the particles at the last evaluation \[W\], its work so
+    /// far \[J\] (trapezoidal in time), and the half step \[s\] still to be taken at
+    /// the next evaluation's power.
+    power: f64,
+    work: f64,
+    pending: f64,
 }
 
 impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> {
@@ -332,58 +332,39 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
     pub fn set_outer_pressure(&mut self, condition: OuterPressure) {
         assert!(D == 1, "the outer pressure boundary is for 1D runs");
         assert!(!self.evaluated && self.previous_clock.is_none(), "set the outer boundary before the first step");
-        self.outer = Some(OuterBoundary { condition, initial_volume: None, damping_power: 0.0, damping_work: 0.0 });
+        self.outer = Some(OuterBoundary { condition, power: 0.0, work: 0.0, pending: 0.0 });
     }
 
-    /// The work done on the particles by the outer pressure boundary since the first
-    /// evaluation \[J\] (per unit area in planar runs): −p∞ (V − V₀), V = Σ m/ρ, plus the
-    /// absorbing part's −∫ Z A u_n² dt. `None` without one. Valid after `evaluate`. A run
-    /// resumed from a checkpoint counts from where it resumed.
+    /// The work done on the particles by the outer pressure boundary since the start
+    /// of this run (or its resumption from a checkpoint) \[J\] (per unit area in planar
+    /// runs): ∫ Σ_l F_l v_l dt over the end layer, −p∞ ΔV and the absorbing part's
+    /// −∫ Z A u_b² dt. `None` without one.
     pub fn boundary_work(&self) -> Option<f64> {
-        let b = self.outer.as_ref()?;
-        let v0 = b.initial_volume?;
-        Some(-b.condition.pressure * (self.volume() - v0) + b.damping_work)
+        self.outer.as_ref().map(|b| b.work)
     }
 
-    /// Σ m/ρ over the current full-step state \[m³\].
-    fn volume(&self) -> f64 {
-        self.current.iter().zip(&self.state.mass).map(|(s, m)| m / s.density).sum()
-    }
-
-    /// The outer boundary's part of the rates (after the pair sums, which read p − p∞):
-    /// p∞'s work back into each particle's energy, the absorbing force on the layer at the
-    /// outer end (`boundary::layer_weights`); then the interaction set gets the full
-    /// pressures back (for gauges).
+    /// The outer boundary's part of the rates (after the pair sums): the pressure
+    /// p_b = p∞ + Z u_b outside the end layer (`boundary::OuterPressure`).
     fn outer_rates(&mut self) {
         let Some(b) = self.outer.as_mut() else { return };
-        let p_inf = b.condition.pressure;
-        if p_inf != 0.0 {
-            for (r, s) in self.rates.iter_mut().zip(&self.current) {
-                r.specific_energy += p_inf * r.density / (s.density * s.density);
-            }
+        let n = self.current.len();
+        let mut response = [0.0; LAYER];
+        let layer = free_surface_response(&self.geometry, self.scheme.formulation, &self.set, n, &mut response);
+        // the end's area as the sums see it, Σ m_l G_l, and its volume flux Σ m_l G_l v_l
+        let (mut area, mut flux) = (0.0, 0.0);
+        for (l, g) in response.iter().enumerate().take(layer) {
+            let i = n - 1 - l;
+            area += self.state.mass[i] * g;
+            flux += self.state.mass[i] * g * self.current[i].velocity[0];
         }
-        b.damping_power = 0.0;
-        if b.condition.impedance > 0.0 {
-            if let Some(last) = self.current.len().checked_sub(1) {
-                let s = &self.current[last];
-                let (x, m) = (&self.state.position[last], self.state.mass[last]);
-                let thickness = self.geometry.coordinate_volume(x, m, s.density);
-                // the area of the end: m/(ρ Δ)
-                let area = m / (s.density * thickness);
-                let mut w = [0.0; LAYER];
-                let layer = layer_weights(thickness, s.smoothing_length, &mut w).min(last + 1);
-                let u_b: f64 = (0..layer).map(|l| w[l] * self.current[last - l].velocity[0]).sum();
-                let force = -b.condition.impedance * u_b * area;
-                for (l, wl) in w.iter().enumerate().take(layer) {
-                    self.rates[last - l].acceleration[0] += force * wl / self.state.mass[last - l];
-                }
-                b.damping_power = force * u_b;
-            }
+        let u_b = if area > 0.0 { flux / area } else { 0.0 };
+        let p_b = b.condition.boundary_pressure(u_b);
+        for (l, g) in response.iter().enumerate().take(layer) {
+            self.rates[n - 1 - l].acceleration[0] -= p_b * g;
         }
-        if b.initial_volume.is_none() {
-            b.initial_volume = Some(self.current.iter().zip(&self.state.mass).map(|(s, m)| m / s.density).sum());
-        }
-        self.set.refresh_fields(&self.current);
+        b.power = -p_b * flux;
+        b.work += b.pending * b.power;
+        b.pending = 0.0;
     }
 
     pub fn geometry(&self) -> &G {
@@ -493,9 +474,6 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
                 lap(&mut self.times.predict_eos, &mut clock);
             }
         }
-        if let Some(b) = &self.outer {
-            b.condition.take_off(&mut self.set);
-        }
         if D == 1 && self.scheme.riemann.is_some_and(|r| r.limiter != Limiter::FirstOrder) {
             gradients::compute(&self.geometry, &self.lists, &mut self.set, self.current.len());
         }
@@ -565,7 +543,8 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
         std::mem::swap(&mut self.state.position, &mut self.previous_positions);
         std::mem::swap(&mut self.rates, &mut self.state.previous_rates);
         if let Some(b) = self.outer.as_mut() {
-            b.damping_work += dt * b.damping_power;
+            b.work += 0.5 * dt * b.power;
+            b.pending = 0.5 * dt;
         }
         self.reflect_through_symmetry_planes();
         // This step's fields become the last good ones; the next evaluation writes into
