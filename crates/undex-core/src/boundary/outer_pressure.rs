@@ -42,13 +42,16 @@ pub struct OuterPressure {
     /// Z = ρ∞ c∞ \[Pa·s/m\] of the absorbing condition p_b = p∞ + Z u_n; 0: a plain
     /// pressure boundary (which reflects a wave inverted, as a free surface does).
     pub impedance: f64,
+    /// Spherical runs: c∞ \[m/s\] of the spherical-wave condition (below); `None`:
+    /// the plane-wave condition.
+    pub spherical_sound_speed: Option<f64>,
 }
 
 impl OuterPressure {
     /// A plain pressure boundary at `pressure` \[Pa\].
     pub fn pressure(pressure: f64) -> Self {
         assert!(pressure.is_finite() && pressure >= 0.0, "the outer pressure must be finite and >= 0");
-        OuterPressure { pressure, impedance: 0.0 }
+        OuterPressure { pressure, impedance: 0.0, spherical_sound_speed: None }
     }
 
     /// An absorbing boundary at `pressure` \[Pa\] with impedance ρ∞ c∞ \[Pa·s/m\].
@@ -57,11 +60,30 @@ impl OuterPressure {
         OuterPressure { impedance, ..Self::pressure(pressure) }
     }
 
+    /// The spherical-wave form of the absorbing condition, with c∞ = `sound_speed`
+    /// \[m/s\] (module documentation).
+    pub fn spherical(self, sound_speed: f64) -> Self {
+        assert!(sound_speed.is_finite() && sound_speed > 0.0, "the sound speed must be finite and positive");
+        OuterPressure { spherical_sound_speed: Some(sound_speed), ..self }
+    }
+
     /// The pressure the boundary exerts on a face moving outwards at `normal_velocity`
-    /// \[m/s\]: p_b = p∞ + Z u_n \[Pa\].
+    /// \[m/s\] under the plane-wave condition: p_b = p∞ + Z u_n \[Pa\].
     #[inline]
     pub fn boundary_pressure(&self, normal_velocity: f64) -> f64 {
         self.pressure + self.impedance * normal_velocity
+    }
+
+    /// The excess p' = p_b − p∞ \[Pa\] at the end's velocity `u` \[m/s\], from the
+    /// previous evaluation's (p', u) a time `dt` \[s\] before (`None` at the first),
+    /// at radius `radius` \[m\]. Plane waves: p' = Z u. Spherical waves: ∂p'/∂t = Z ∂u/∂t
+    /// − (c/r) p', integrated as p' ← p' e^(−c dt/r) + Z Δu (unconditionally stable);
+    /// the first evaluation takes p' = Z u.
+    pub fn excess(&self, previous: Option<(f64, f64)>, u: f64, dt: f64, radius: f64) -> f64 {
+        match (self.spherical_sound_speed, previous) {
+            (Some(c), Some((p, u0))) if radius > 0.0 => p * (-c * dt / radius).exp() + self.impedance * (u - u0),
+            _ => self.impedance * u,
+        }
     }
 }
 
@@ -126,5 +148,32 @@ mod tests {
         assert_eq!(b.boundary_pressure(0.0), 1e5);
         assert!((b.boundary_pressure(2.0) - (1e5 + 3e6)).abs() < 1e-9);
         assert_eq!(OuterPressure::pressure(5.0).impedance, 0.0);
+    }
+
+    #[test]
+    fn the_spherical_condition_is_the_radiation_impedance_of_a_pulsating_sphere() {
+        // Reference: a sphere of radius r pulsating at ω radiates with the impedance
+        // p/u = ρc · ikr/(1 + ikr) (k = ω/c; Kinsler et al., Fundamentals of Acoustics,
+        // §7.4). Measure: the amplitude ratio |p|/(ρc |u|) of the integrated condition
+        // over the last of 40 periods at kr = 0.5, against kr/√(1 + k²r²) = 0.4472.
+        // Tolerance 1 % (time step T/2000).
+        let (rho_c, c, r) = (1.5e6, 1500.0, 3.0);
+        let b = OuterPressure::non_reflecting(0.0, rho_c).spherical(c);
+        let k = 0.5 / r;
+        let omega = k * c;
+        let period = 2.0 * std::f64::consts::PI / omega;
+        let dt = period / 2000.0;
+        let mut prev = None;
+        let mut amplitude: f64 = 0.0;
+        for n in 0..80_000 {
+            let u = (omega * n as f64 * dt).sin();
+            let p = b.excess(prev, u, dt, r);
+            prev = Some((p, u));
+            if n >= 78_000 {
+                amplitude = amplitude.max(p.abs());
+            }
+        }
+        let expected = 0.5 / (1.0f64 + 0.25).sqrt();
+        assert!((amplitude / rho_c / expected - 1.0).abs() < 0.01, "{} vs {expected}", amplitude / rho_c);
     }
 }

@@ -244,6 +244,9 @@ struct OuterBoundary {
     power: f64,
     work: f64,
     pending: f64,
+    /// The excess p_b − p∞ \[Pa\] and the end's velocity u_b \[m/s\] at the last
+    /// evaluation (the spherical condition integrates them).
+    last: Option<(f64, f64)>,
 }
 
 impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> {
@@ -332,7 +335,7 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
     pub fn set_outer_pressure(&mut self, condition: OuterPressure) {
         assert!(D == 1, "the outer pressure boundary is for 1D runs");
         assert!(!self.evaluated && self.previous_clock.is_none(), "set the outer boundary before the first step");
-        self.outer = Some(OuterBoundary { condition, power: 0.0, work: 0.0, pending: 0.0 });
+        self.outer = Some(OuterBoundary { condition, power: 0.0, work: 0.0, pending: 0.0, last: None });
     }
 
     /// The work done on the particles by the outer pressure boundary since the start
@@ -358,7 +361,10 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
             flux += self.state.mass[i] * g * self.current[i].velocity[0];
         }
         let u_b = if area > 0.0 { flux / area } else { 0.0 };
-        let p_b = b.condition.boundary_pressure(u_b);
+        let radius = n.checked_sub(1).map_or(0.0, |i| self.state.position[i][0]);
+        let excess = b.condition.excess(b.last, u_b, self.state.previous_dt, radius);
+        b.last = Some((excess, u_b));
+        let p_b = b.condition.pressure + excess;
         for (l, g) in response.iter().enumerate().take(layer) {
             self.rates[n - 1 - l].acceleration[0] -= p_b * g;
         }

@@ -157,7 +157,13 @@ impl Case {
     /// otherwise).
     pub fn outer_boundary_note(&self) -> Option<String> {
         let b = self.line().ok()?.outer_pressure?;
-        Some(if b.impedance > 0.0 {
+        Some(if let Some(c) = b.spherical_sound_speed {
+            format!(
+                "outer end: non-reflecting at p∞ = {} Pa, spherical waves (∂p'/∂t = Z ∂u_n/∂t − (c/r) p', \
+                 Z = ρ∞ c∞ = {:.6e} Pa·s/m, c∞ = {c:.2} m/s)",
+                b.pressure, b.impedance
+            )
+        } else if b.impedance > 0.0 {
             format!(
                 "outer end: non-reflecting at p∞ = {} Pa (p_b = p∞ + Z u_n, Z = ρ∞ c∞ = {:.6e} Pa·s/m)",
                 b.pressure, b.impedance

@@ -319,7 +319,8 @@ pub(super) fn build(
                         ),
                     ));
                 }
-                outer_pressure = Some(OuterPressure::non_reflecting(ambient_pa, z));
+                let condition = OuterPressure::non_reflecting(ambient_pa, z);
+                outer_pressure = Some(if spherical { condition.spherical(c) } else { condition });
             }
         }
         if b.kind == BoundaryKind::Symmetry && b.side == Side::Min {
