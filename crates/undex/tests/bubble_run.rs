@@ -1,5 +1,5 @@
 //! The gas bubble in an SPH run: a TNT sphere at 50 m depth through its first period
-//! (`cases/bubble/tnt_1kg_50m` at a coarse resolution, 190 particles, ≈ 25 s each).
+//! (`cases/bubble/tnt_1kg_50m` at a coarse resolution, its non-reflecting end at 300 a).
 
 mod common;
 
@@ -16,7 +16,7 @@ fn coarse_bubble(mass: f64) -> serde_json::Value {
     let sets = vec![
         format!("region[0].x_max_m={a}"),
         format!("region[1].x_min_m={a}"),
-        format!("region[1].x_max_m={}", 3000.0 * a),
+        format!("region[1].x_max_m={}", 300.0 * a),
         "region[0].particles=20".to_string(),
         format!("region[1].grading.first_spacing_m={}", a / 20.0),
         "region[1].grading.growth=1.04".to_string(),
