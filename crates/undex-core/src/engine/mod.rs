@@ -30,7 +30,7 @@ mod rates;
 
 pub use interaction::InteractionSet;
 
-use crate::boundary::Boundary;
+use crate::boundary::{free_surface_response, Boundary, OuterPressure, LAYER};
 use crate::conduction::PriceConductivity;
 use crate::detonation::Detonation;
 use crate::diagnostics::{FailedParticle, Failure, PhaseTimes, Totals};
@@ -230,6 +230,23 @@ pub struct Simulation<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> {
     evaluated: bool,
     times: PhaseTimes,
     pair_count: u64,
+    /// 1D: the outer end held at p∞, optionally absorbing (`boundary::OuterPressure`).
+    outer: Option<OuterBoundary>,
+}
+
+/// The outer pressure boundary of a run and the work it has done.
+#[derive(Clone, Copy, Debug)]
+struct OuterBoundary {
+    condition: OuterPressure,
+    /// The boundary's power on the particles at the last evaluation \[W\], its work so
+    /// far \[J\] (trapezoidal in time), and the half step \[s\] still to be taken at
+    /// the next evaluation's power.
+    power: f64,
+    work: f64,
+    pending: f64,
+    /// The excess p_b − p∞ \[Pa\] and the end's velocity u_b \[m/s\] at the last
+    /// evaluation (the spherical condition integrates them).
+    last: Option<(f64, f64)>,
 }
 
 impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> {
@@ -309,7 +326,51 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
             evaluated: false,
             times: PhaseTimes::default(),
             pair_count: 0,
+            outer: None,
         }
+    }
+
+    /// Hold the outer (largest-x) end of a 1D run at an external pressure, optionally
+    /// absorbing (`boundary::OuterPressure`). Before the first evaluation.
+    pub fn set_outer_pressure(&mut self, condition: OuterPressure) {
+        assert!(D == 1, "the outer pressure boundary is for 1D runs");
+        assert!(!self.evaluated && self.previous_clock.is_none(), "set the outer boundary before the first step");
+        self.outer = Some(OuterBoundary { condition, power: 0.0, work: 0.0, pending: 0.0, last: None });
+    }
+
+    /// The work done on the particles by the outer pressure boundary since the start
+    /// of this run (or its resumption from a checkpoint) \[J\] (per unit area in planar
+    /// runs): ∫ Σ_l F_l v_l dt over the end layer, −p∞ ΔV and the absorbing part's
+    /// −∫ Z A u_b² dt. `None` without one.
+    pub fn boundary_work(&self) -> Option<f64> {
+        self.outer.as_ref().map(|b| b.work)
+    }
+
+    /// The outer boundary's part of the rates (after the pair sums): the pressure
+    /// p_b = p∞ + Z u_b outside the end layer (`boundary::OuterPressure`).
+    fn outer_rates(&mut self) {
+        let Some(b) = self.outer.as_mut() else { return };
+        let n = self.current.len();
+        let mut response = [0.0; LAYER];
+        let layer = free_surface_response(&self.geometry, self.scheme.formulation, &self.set, n, &mut response);
+        // the end's area as the sums see it, Σ m_l G_l, and its volume flux Σ m_l G_l v_l
+        let (mut area, mut flux) = (0.0, 0.0);
+        for (l, g) in response.iter().enumerate().take(layer) {
+            let i = n - 1 - l;
+            area += self.state.mass[i] * g;
+            flux += self.state.mass[i] * g * self.current[i].velocity[0];
+        }
+        let u_b = if area > 0.0 { flux / area } else { 0.0 };
+        let radius = n.checked_sub(1).map_or(0.0, |i| self.state.position[i][0]);
+        let excess = b.condition.excess(b.last, u_b, self.state.previous_dt, radius);
+        b.last = Some((excess, u_b));
+        let p_b = b.condition.pressure + excess;
+        for (l, g) in response.iter().enumerate().take(layer) {
+            self.rates[n - 1 - l].acceleration[0] -= p_b * g;
+        }
+        b.power = -p_b * flux;
+        b.work += b.pending * b.power;
+        b.pending = 0.0;
     }
 
     pub fn geometry(&self) -> &G {
@@ -423,6 +484,7 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
             gradients::compute(&self.geometry, &self.lists, &mut self.set, self.current.len());
         }
         let totals = rates::compute(&self.geometry, &self.lists, &self.scheme, &self.set, &mut self.rates);
+        self.outer_rates();
         lap(&mut self.times.rates, &mut clock);
         self.pair_count += totals.pairs;
         self.check_rates(&totals)?;
@@ -486,6 +548,10 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
             });
         std::mem::swap(&mut self.state.position, &mut self.previous_positions);
         std::mem::swap(&mut self.rates, &mut self.state.previous_rates);
+        if let Some(b) = self.outer.as_mut() {
+            b.work += 0.5 * dt * b.power;
+            b.pending = 0.5 * dt;
+        }
         self.reflect_through_symmetry_planes();
         // This step's fields become the last good ones; the next evaluation writes into
         // the other buffer.
