@@ -327,3 +327,90 @@ fn a_2d_slab_in_water_reaches_the_exact_products_water_state() {
     assert!((speed / shock - 1.0).abs() < 0.005, "water shock {speed} m/s against {shock} m/s");
     let _ = std::fs::remove_dir_all(&out);
 }
+
+const SLAB_FINITE: &str = "cases/underwater/tnt_slab_finite_width_2d/case.toml";
+
+/// Front pressure [Pa] of a gauge: the largest pressure within `window` [s] of its
+/// half-peak arrival (the front's rise, before anything that follows it).
+fn front_pressure(time: &[f64], p: &[f64], window: f64) -> f64 {
+    let peak = p.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let k = p.iter().position(|&v| v >= 0.5 * peak).expect("the pulse arrives");
+    time.iter().zip(p).filter(|(t, _)| **t >= time[k] && **t <= time[k] + window).map(|(_, &v)| v).fold(0.0, f64::max)
+}
+
+/// Where the 1D slab stops holding: the seed's slab in water made 0.1 m wide
+/// (`cases/underwater/tnt_slab_finite_width_2d`, W/a = 1, 2 mm), artificial model, the
+/// water shock's front pressure on the axis y = 0.
+/// References:
+/// * the exact 1D products–water state (general-EOS Riemann solver, as the 1D case's
+///   analysis reports it): p* = 3.3828 GPa, u* = 971.7 m/s, shock U = 3481.2 m/s;
+/// * causality: the charge's edge (x = a, y = W/2) sends its rarefaction along the shock
+///   front at the lateral speed √(c₂² − (U − u*)²) of a signal in the shocked water (c₂
+///   its sound speed there, from the seed's polynomial water, data/materials/
+///   water_liu2003.toml, at ρ₂ = ρ0 U/(U − u*)): c₂ = 4118 m/s, 3265 m/s laterally, so it
+///   reaches the axis at x_c = a + U (W/2)/3265 = 1.53 a. Before x_c the axis cannot know
+///   the charge is finite; after it the front must fall.
+///
+/// Measures and tolerances (measured in the case's README):
+/// * the front at R/a = 1.2 and 1.3 within 5 % of p* (measured +3.5 %, +2.1 %; the 2D
+///   lattice at 2 mm reads +3 % on the infinite strip too);
+/// * the onset, the first gauge whose front is 2 % below the mean of those two, lies
+///   at or before x_c and after 1.3 a (measured 1.4 a; at 1 mm the 1 % onset moves from
+///   1.32 a to 1.42 a, halving its distance to x_c);
+/// * beyond x_c the front falls: at R/a = 1.6 more than 10 % below p* (measured −15.8 %),
+///   and it keeps falling to R/a = 2 (a width that had no effect, as on the strip, fails).
+#[test]
+fn a_slab_of_finite_width_departs_from_the_1d_answer_after_its_edge_signal() {
+    let reference = run_ok(
+        "slab-finite-reference",
+        SLAB_1D,
+        &["detonation.model=artificial".into(), "time.end_s=1e-7".into(), "time.output_times_s=[]".into()],
+    );
+    let rs = &reference["key_numbers"]["interface_riemann"];
+    let (p_star, u_star, shock) =
+        (number(rs, "contact_pressure_pa"), number(rs, "contact_velocity_m_s"), number(rs, "water_shock_speed_m_s"));
+    // the seed's polynomial water (data/materials/water_liu2003.toml) in compression:
+    // p = a1 μ + a2 μ² + a3 μ³ + (b0 + b1 μ) ρ0 e, μ = ρ/ρ0 − 1
+    let (a1, a2, a3, b0, b1, rho0) = (2.2e9, 9.54e9, 1.457e10, 0.28, 0.28, 1000.0);
+    let rho2 = rho0 * shock / (shock - u_star);
+    let (mu, e2) = (rho2 / rho0 - 1.0, 0.5 * u_star * u_star);
+    let dp_drho = (a1 + 2.0 * a2 * mu + 3.0 * a3 * mu * mu + b1 * rho0 * e2) / rho0;
+    let dp_de = (b0 + b1 * mu) * rho0;
+    let c2 = (dp_drho + p_star / (rho2 * rho2) * dp_de).sqrt();
+    let lateral = (c2 * c2 - (shock - u_star).powi(2)).sqrt();
+    let (a, half_width) = (0.1, 0.05);
+    let x_c = (a + shock * half_width / lateral) / a;
+    eprintln!("c2 = {c2:.0} m/s, lateral {lateral:.0} m/s, edge signal on the axis at R/a = {x_c:.3}");
+    assert!((c2 - 4118.0).abs() < 5.0 && (x_c - 1.533).abs() < 0.005, "c2 {c2}, x_c {x_c}");
+
+    let out = temp_dir("slab-finite");
+    let o = undex()
+        .arg("run")
+        .arg(case(SLAB_FINITE))
+        .arg("--out")
+        .arg(&out)
+        .args(["--force", "-q", "--no-figures"])
+        .args(["--set", "detonation.model=artificial", "--set", "time.end_s=3.5e-5", "--set", "time.output_times_s=[]"])
+        .output()
+        .expect("the undex binary runs");
+    assert_ok(&o, "finite slab");
+    let (time, columns) = gauge_columns(&out);
+    let front: Vec<(f64, f64)> = columns
+        .iter()
+        .filter_map(|(name, p)| {
+            let r_over_a: f64 = name.strip_prefix("Ra")?.strip_suffix("_pa")?.parse().ok()?;
+            (r_over_a <= 2.0).then(|| (r_over_a, front_pressure(&time, p, 4e-6)))
+        })
+        .collect();
+    eprintln!("front on the axis (R/a, p/p*): {:?}", front.iter().map(|(r, p)| (*r, p / p_star)).collect::<Vec<_>>());
+    let at = |r: f64| front.iter().find(|(x, _)| (x - r).abs() < 1e-9).map(|f| f.1).expect("a gauge there");
+    for r in [1.2, 1.3] {
+        assert!((at(r) / p_star - 1.0).abs() < 0.05, "R/a = {r}: front {:e} Pa against p* {p_star:e}", at(r));
+    }
+    let plateau = 0.5 * (at(1.2) + at(1.3));
+    let onset = front.iter().find(|(_, p)| *p < 0.98 * plateau).map(|f| f.0).expect("the front falls");
+    assert!(onset > 1.3 && onset <= x_c, "onset at R/a = {onset}, edge signal at {x_c}");
+    assert!(at(1.6) < 0.9 * p_star, "R/a = 1.6: front {:e} Pa", at(1.6));
+    let beyond: Vec<f64> = front.iter().filter(|(r, _)| *r >= 1.6).map(|f| f.1).collect();
+    assert!(beyond.windows(2).all(|w| w[1] < w[0]), "the front keeps falling: {beyond:?}");
+}
