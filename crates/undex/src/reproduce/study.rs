@@ -242,6 +242,22 @@ pub fn read(study: Option<&Path>, quick: bool) -> Result<Study, InputError> {
     }
 }
 
+/// The overrides of one run of job `j` under `model`, in order: the model, the job's
+/// `set`, its `per_model` entry, a variant's `set`, then (under --quick) the job's and the
+/// variant's `quick`; with how many of them are quick ones.
+fn run_overrides(j: &JobSpec, model: &str, set: &[String], quick_set: &[String], quick: bool) -> (Vec<String>, usize) {
+    let mut overrides = vec![format!("detonation.model={model}")];
+    overrides.extend(j.set.iter().cloned());
+    overrides.extend(j.per_model.get(model).into_iter().flatten().cloned());
+    overrides.extend(set.iter().cloned());
+    if !quick {
+        return (overrides, 0);
+    }
+    overrides.extend(j.quick.iter().cloned());
+    overrides.extend(quick_set.iter().cloned());
+    (overrides, j.quick.len() + quick_set.len())
+}
+
 /// Check the study text `text` of the file `path` and resolve its jobs.
 pub fn parse(path: &Path, text: String, quick: bool, builtin: bool) -> Result<Study, InputError> {
     let err = |field: &str, message: String| {
@@ -339,13 +355,7 @@ pub fn parse(path: &Path, text: String, quick: bool, builtin: bool) -> Result<St
     let mut jobs = Vec::new();
     for (k, j) in file.job.iter().enumerate() {
         for m in &j.models {
-            let mut overrides = vec![format!("detonation.model={m}")];
-            overrides.extend(j.set.iter().cloned());
-            overrides.extend(j.per_model.get(m).into_iter().flatten().cloned());
-            let quick_overrides = if quick { j.quick.len() } else { 0 };
-            if quick {
-                overrides.extend(j.quick.iter().cloned());
-            }
+            let (overrides, quick_overrides) = run_overrides(j, m, &[], &[], quick);
             jobs.push(Job {
                 study: j.name.clone(),
                 model: m.clone(),
@@ -374,15 +384,7 @@ pub fn parse(path: &Path, text: String, quick: bool, builtin: bool) -> Result<St
         };
         let j = &file.job[b];
         for m in &v.models {
-            let mut overrides = vec![format!("detonation.model={m}")];
-            overrides.extend(j.set.iter().cloned());
-            overrides.extend(j.per_model.get(m).into_iter().flatten().cloned());
-            overrides.extend(v.set.iter().cloned());
-            let quick_overrides = if quick { j.quick.len() + v.quick.len() } else { 0 };
-            if quick {
-                overrides.extend(j.quick.iter().cloned());
-                overrides.extend(v.quick.iter().cloned());
-            }
+            let (overrides, quick_overrides) = run_overrides(j, m, &v.set, &v.quick, quick);
             jobs.push(Job {
                 study: v.name.clone(),
                 model: m.clone(),
