@@ -28,7 +28,7 @@ use undex_core::gauge_analysis::{analyse_pulse, PulseAnalysis};
 /// Gauges closer in distance than this (relative) share a ring.
 const SAME_DISTANCE: f64 = 1e-3;
 
-/// One gauge of a ring: its name, polar angle [rad] and pulse.
+/// One gauge of a ring: its name, polar angle \[rad\] and pulse.
 struct Direction {
     name: String,
     angle: f64,
