@@ -27,4 +27,6 @@ mod root_finding;
 pub mod vector;
 pub mod viscosity;
 
-pub use engine::{Bounds, DensityMethod, Field, Formulation, SchemeConfig, Simulation, SmoothingLengthLaw};
+pub use engine::{
+    Bounds, DensityMethod, Field, Formulation, OuterBoundaryState, SchemeConfig, Simulation, SmoothingLengthLaw,
+};

@@ -9,26 +9,37 @@
 //! were built from (`Simulation::neighbour_anchor`). The lists are kept for several
 //! steps there, so without it a resumed run would build new ones at another step than
 //! the uninterrupted run and sum in another order; with it, it builds the same lists
-//! again. There is no random number generator in undex. Encoded with `postcard`
+//! again. In 1D, the state of the outer pressure boundary, if the case has one
+//! (`Simulation::outer_boundary_state`: its power, its work so far, the half step still
+//! to be taken, and the last excess pressure and end velocity, which the spherical
+//! absorbing condition integrates), so that a resumed run continues it and its
+//! boundary work covers the whole run. There is no random number generator in undex. Encoded with `postcard`
 //! (compact, exact f64 bits), behind a header: magic, format version, payload length
 //! and a CRC-32 of the payload, so that a damaged file is refused rather than resumed.
-//! Format 2 holds the checkpoint alone; format 3 appends the anchor to the payload.
-//! A checkpoint without an anchor (every 1D one) is written as format 2, byte for byte
-//! as before; both formats are read. A checkpoint that
+//! Format 2 holds the checkpoint alone; format 3 appends the anchor to the payload;
+//! format 4 appends the outer boundary's state instead (outer boundaries are 1D-only,
+//! anchors 2D/3D-only: a checkpoint never holds both). A checkpoint with neither (a 1D
+//! one without an outer pressure boundary) is written as format 2, byte for byte as
+//! before; all three formats are read. A checkpoint that
 //! decodes is then checked against its case (`Checkpoint::check`): the same particles
 //! with their masses and materials, finite values, sorted positions inside the domain,
-//! a clock within [0, end], a record that fits the case.
+//! a clock within [0, end], a record that fits the case, an outer boundary's state if
+//! and only if the case has an outer pressure boundary.
 
 use crate::case::{Case, Layout, Setup};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 use undex_core::particles::{HalfStep, ParticleState, Rates};
+use undex_core::OuterBoundaryState;
 
 const MAGIC: &[u8; 8] = b"UNDEXCKP";
 /// Format 2: header with payload length and CRC-32.
 const FORMAT_WITHOUT_ANCHOR: u32 = 2;
 /// Format 3: format 2 with the neighbour-list anchor after the checkpoint in the payload.
 const FORMAT_WITH_ANCHOR: u32 = 3;
+/// Format 4: format 2 with the outer pressure boundary's state after the checkpoint in
+/// the payload (1D).
+const FORMAT_WITH_OUTER_BOUNDARY: u32 = 4;
 /// Magic, version, payload length, CRC-32.
 const HEADER_BYTES: usize = 8 + 4 + 8 + 4;
 
@@ -85,6 +96,17 @@ struct NeighbourAnchor {
     smoothing_length: Vec<f64>,
 }
 
+/// 1D: the state of the outer pressure boundary (`undex_core::OuterBoundaryState`):
+/// power \[W\], work so far \[J\], the pending half step \[s\], and the last
+/// (excess pressure \[Pa\], end velocity \[m/s\]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+struct OuterBoundaryRecord {
+    power: f64,
+    work: f64,
+    pending: f64,
+    last: Option<(f64, f64)>,
+}
+
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Checkpoint {
     pub code_version: String,
@@ -99,6 +121,9 @@ pub struct Checkpoint {
     /// Encoded after the checkpoint (format 3), so that one without it keeps format 2.
     #[serde(skip)]
     anchor: Option<NeighbourAnchor>,
+    /// Encoded after the checkpoint (format 4), so that one without it keeps format 2.
+    #[serde(skip)]
+    outer: Option<OuterBoundaryRecord>,
 }
 
 impl Checkpoint {
@@ -108,8 +133,13 @@ impl Checkpoint {
         draw_figures: bool,
         state: &ParticleState<D>,
         anchor: Option<(&[[f64; D]], &[f64])>,
+        outer: Option<OuterBoundaryState>,
         record: &RunRecord,
     ) -> Self {
+        assert!(
+            anchor.is_none() || outer.is_none(),
+            "a neighbour-list anchor (2D/3D) and an outer pressure boundary (1D) never coexist"
+        );
         let s = state;
         Checkpoint {
             code_version: env!("CARGO_PKG_VERSION").to_string(),
@@ -140,7 +170,18 @@ impl Checkpoint {
                 position: x.iter().flatten().copied().collect(),
                 smoothing_length: h.to_vec(),
             }),
+            outer: outer.map(|b| OuterBoundaryRecord {
+                power: b.power,
+                work: b.work,
+                pending: b.pending,
+                last: b.last,
+            }),
         }
+    }
+
+    /// The state of the outer pressure boundary, if the checkpoint holds one (1D).
+    pub fn outer_boundary_state(&self) -> Option<OuterBoundaryState> {
+        self.outer.map(|b| OuterBoundaryState { power: b.power, work: b.work, pending: b.pending, last: b.last })
     }
 
     /// The anchor of the neighbour lists (positions, smoothing lengths), if the
@@ -199,12 +240,17 @@ impl Checkpoint {
 
     pub fn to_bytes(&self) -> Vec<u8> {
         let mut payload = postcard::to_stdvec(self).expect("checkpoint serialises");
-        let version = match &self.anchor {
-            None => FORMAT_WITHOUT_ANCHOR,
-            Some(a) => {
+        let version = match (&self.anchor, &self.outer) {
+            (None, None) => FORMAT_WITHOUT_ANCHOR,
+            (Some(a), None) => {
                 payload.extend(postcard::to_stdvec(a).expect("anchor serialises"));
                 FORMAT_WITH_ANCHOR
             }
+            (None, Some(b)) => {
+                payload.extend(postcard::to_stdvec(b).expect("outer boundary state serialises"));
+                FORMAT_WITH_OUTER_BOUNDARY
+            }
+            (Some(_), Some(_)) => unreachable!("an anchor (2D/3D) and an outer boundary (1D) never coexist"),
         };
         let mut out = MAGIC.to_vec();
         out.extend_from_slice(&version.to_le_bytes());
@@ -220,10 +266,10 @@ impl Checkpoint {
             return Err("not an undex checkpoint (bad magic header)".to_string());
         }
         let version = u32::from_le_bytes(bytes[8..12].try_into().unwrap());
-        if version != FORMAT_WITHOUT_ANCHOR && version != FORMAT_WITH_ANCHOR {
+        if ![FORMAT_WITHOUT_ANCHOR, FORMAT_WITH_ANCHOR, FORMAT_WITH_OUTER_BOUNDARY].contains(&version) {
             return Err(format!(
-                "checkpoint format {version} is not supported (this undex reads formats {FORMAT_WITHOUT_ANCHOR} \
-                 and {FORMAT_WITH_ANCHOR})"
+                "checkpoint format {version} is not supported (this undex reads formats {FORMAT_WITHOUT_ANCHOR}, \
+                 {FORMAT_WITH_ANCHOR} and {FORMAT_WITH_OUTER_BOUNDARY})"
             ));
         }
         if bytes.len() < HEADER_BYTES {
@@ -243,12 +289,18 @@ impl Checkpoint {
         }
         let damaged = |e: postcard::Error| format!("damaged checkpoint: {e}");
         let (mut c, rest): (Checkpoint, _) = postcard::take_from_bytes(payload).map_err(damaged)?;
-        let rest = if version == FORMAT_WITH_ANCHOR {
-            let (anchor, rest) = postcard::take_from_bytes(rest).map_err(damaged)?;
-            c.anchor = Some(anchor);
-            rest
-        } else {
-            rest
+        let rest = match version {
+            FORMAT_WITH_ANCHOR => {
+                let (anchor, rest) = postcard::take_from_bytes(rest).map_err(damaged)?;
+                c.anchor = Some(anchor);
+                rest
+            }
+            FORMAT_WITH_OUTER_BOUNDARY => {
+                let (outer, rest) = postcard::take_from_bytes(rest).map_err(damaged)?;
+                c.outer = Some(outer);
+                rest
+            }
+            _ => rest,
         };
         if !rest.is_empty() {
             return Err(format!("damaged checkpoint: {} bytes after its data", rest.len()));
@@ -284,8 +336,9 @@ impl Checkpoint {
 
     /// Check that the state can be the state of a run of `case`: the case's particles
     /// (each id once, with its mass and material), finite values in their ranges,
-    /// positions sorted and inside the domain, the clock within [0, end], and a record
-    /// that fits the case (a gauge sample per step, outputs in range).
+    /// positions sorted and inside the domain, the clock within [0, end], a record
+    /// that fits the case (a gauge sample per step, outputs in range), and the state of
+    /// an outer pressure boundary if and only if the case has one.
     pub fn check(&self, case: &Case) -> Result<(), String> {
         match &case.layout {
             Layout::Line(s) => self.check_in(case, s),
@@ -426,6 +479,37 @@ impl Checkpoint {
                 }
             }
         }
+        match (&self.outer, setup.outer_pressure.is_some()) {
+            (Some(_), false) => {
+                return Err("it holds the state of an outer pressure boundary, which its case does not have".to_string())
+            }
+            (None, true) => {
+                return Err("its case has an outer pressure boundary, whose state it does not hold \
+                            (written by an undex that did not keep it)"
+                    .to_string())
+            }
+            (Some(b), true) => {
+                let (p, u) = b.last.unwrap_or((0.0, 0.0));
+                for (what, v) in [
+                    ("power [W]", b.power),
+                    ("work [J]", b.work),
+                    ("pending half step [s]", b.pending),
+                    ("last excess pressure [Pa]", p),
+                    ("last end velocity [m/s]", u),
+                ] {
+                    if !v.is_finite() {
+                        return Err(format!("the outer boundary's {what} is {v}"));
+                    }
+                }
+                if b.pending < 0.0 || (s.step == 0 && (b.pending != 0.0 || b.work != 0.0 || b.last.is_some())) {
+                    return Err(format!(
+                        "the outer boundary's state (pending half step {} s) does not fit step {}",
+                        b.pending, s.step
+                    ));
+                }
+            }
+            (None, false) => {}
+        }
         Ok(())
     }
 }
@@ -497,7 +581,7 @@ mod tests {
         s.previous_dt = 3e-10;
         s.lighting_time[2] = 7e-7;
         let rec = RunRecord { gauge_time: vec![0.0, 1e-9], gauge_pressure: vec![vec![1.0, 2.0]], ..Default::default() };
-        let c = Checkpoint::new(Path::new("case.toml"), "[case]", true, &s, None, &rec);
+        let c = Checkpoint::new(Path::new("case.toml"), "[case]", true, &s, None, None, &rec);
         let back = Checkpoint::from_bytes(&c.to_bytes()).unwrap();
         assert_eq!(back, c);
         assert_eq!(back.state::<1>(), Ok(s));
@@ -519,7 +603,7 @@ mod tests {
             next_output: 1,
             ..Default::default()
         };
-        let c = Checkpoint::new(path, &case.text, false, &s, None, &rec);
+        let c = Checkpoint::new(path, &case.text, false, &s, None, None, &rec);
         (case, c)
     }
 
@@ -569,7 +653,7 @@ mod tests {
         s.initial_smoothing_length.iter_mut().for_each(|h| *h = 0.03);
         let rec = RunRecord { gauge_pressure: vec![Vec::new(); case.gauges.len()], ..Default::default() };
         let h = vec![0.03; s.len()];
-        let c = Checkpoint::new(&path, &case.text, false, &s, Some((&s.position[..], &h[..])), &rec);
+        let c = Checkpoint::new(&path, &case.text, false, &s, Some((&s.position[..], &h[..])), None, &rec);
         (case, c)
     }
 
@@ -599,8 +683,8 @@ mod tests {
             b[8..12].copy_from_slice(&v.to_le_bytes());
             b
         };
-        let e = Checkpoint::from_bytes(&with_version(&bytes, 4)).unwrap_err();
-        assert!(e.contains("format 4 is not supported") && e.contains("formats 2 and 3"), "{e}");
+        let e = Checkpoint::from_bytes(&with_version(&bytes, 5)).unwrap_err();
+        assert!(e.contains("format 5 is not supported") && e.contains("formats 2, 3 and 4"), "{e}");
         let e = Checkpoint::from_bytes(&with_version(&bytes, 2)).unwrap_err();
         assert!(e.contains("damaged") && e.contains("bytes after its data"), "{e}");
         let mut no_anchor = three_d.clone();
@@ -636,6 +720,106 @@ mod tests {
         let mut short = good.clone();
         short.anchor.as_mut().unwrap().smoothing_length.pop();
         assert!(Checkpoint::from_bytes(&short.to_bytes()).unwrap_err().contains("damaged"));
+    }
+
+    /// The 1D planar pulse case with a non-reflecting end and a checkpoint of it after
+    /// 3 steps with an outer boundary state.
+    fn outer_boundary_checkpoint() -> (Case, Checkpoint) {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/inputs/good/outer_boundary_pulse.toml");
+        let case = crate::case::load::load_case(&path, &[]).unwrap();
+        let line = case.line().unwrap();
+        assert!(line.outer_pressure.is_some());
+        let mut s = ParticleState::new(&line.particles);
+        s.initial_smoothing_length.iter_mut().for_each(|h| *h = 1e-3);
+        (s.time, s.step, s.previous_dt) = (3e-9, 3, 1e-9);
+        let rec = RunRecord {
+            gauge_time: vec![0.0, 1e-9, 2e-9],
+            gauge_pressure: vec![vec![0.0; 3]; case.gauges.len()],
+            ..Default::default()
+        };
+        // values with all 64 bits in use, to show that they come back exactly
+        let b = OuterBoundaryState {
+            power: -1.0 / 3.0,
+            work: std::f64::consts::PI * 1e-7,
+            pending: 0.5e-9,
+            last: Some((1.0 / 7.0, -2.0 / 9.0)),
+        };
+        let c = Checkpoint::new(&path, &case.text, false, &s, None, Some(b), &rec);
+        (case, c)
+    }
+
+    /// Format 4: a checkpoint with an outer boundary state gives it back bit for bit and
+    /// fits its case; one without it still is format 2 and reads; a state where the case
+    /// has no outer boundary, or none where it has one, is refused; a format-4 header
+    /// on a payload without the state, or the state behind a format-2 header, is damage.
+    #[test]
+    fn format_4_and_the_outer_boundary_state() {
+        let (case, c) = outer_boundary_checkpoint();
+        let bytes = c.to_bytes();
+        assert_eq!(&bytes[8..12], &4u32.to_le_bytes());
+        let back = Checkpoint::from_bytes(&bytes).unwrap();
+        assert_eq!(back, c);
+        back.check(&case).unwrap();
+        let b = back.outer_boundary_state().unwrap();
+        assert_eq!(b, c.outer_boundary_state().unwrap());
+        assert_eq!(b.work.to_bits(), (std::f64::consts::PI * 1e-7).to_bits());
+        assert_eq!(back.neighbour_anchor::<1>(), None);
+        // without the state: format 2, which reads, but not for this case
+        let mut without = c.clone();
+        without.outer = None;
+        let bytes2 = without.to_bytes();
+        assert_eq!(&bytes2[8..12], &2u32.to_le_bytes());
+        assert_eq!(&bytes2[HEADER_BYTES..], &postcard::to_stdvec(&without).unwrap()[..]);
+        let back2 = Checkpoint::from_bytes(&bytes2).unwrap();
+        assert_eq!(back2.outer_boundary_state(), None);
+        let e = back2.check(&case).unwrap_err();
+        assert!(e.contains("outer pressure boundary, whose state it does not hold"), "{e}");
+        // a state where the case has none
+        let (slab, mut forged) = slab_checkpoint();
+        forged.outer = c.outer;
+        let e = Checkpoint::from_bytes(&forged.to_bytes()).unwrap().check(&slab).unwrap_err();
+        assert!(e.contains("which its case does not have"), "{e}");
+        // values out of range
+        type Forge = fn(&mut OuterBoundaryRecord);
+        let forgeries: &[(&str, Forge)] = &[
+            ("NaN work", |b| b.work = f64::NAN),
+            ("infinite power", |b| b.power = f64::INFINITY),
+            ("negative pending half step", |b| b.pending = -1e-9),
+            ("NaN last excess", |b| b.last = Some((f64::NAN, 0.0))),
+        ];
+        for (what, forge) in forgeries {
+            let mut f = c.clone();
+            forge(f.outer.as_mut().unwrap());
+            let e = Checkpoint::from_bytes(&f.to_bytes()).unwrap().check(&case).unwrap_err();
+            assert!(e.contains("outer boundary"), "{what}: {e}");
+        }
+        // headers that do not fit the payload (valid checksums)
+        let with_version = |b: &[u8], v: u32| {
+            let mut b = b.to_vec();
+            b[8..12].copy_from_slice(&v.to_le_bytes());
+            b
+        };
+        let e = Checkpoint::from_bytes(&with_version(&bytes, 2)).unwrap_err();
+        assert!(e.contains("damaged") && e.contains("bytes after its data"), "{e}");
+        let e = Checkpoint::from_bytes(&with_version(&bytes2, 4)).unwrap_err();
+        assert!(e.contains("damaged"), "{e}");
+    }
+
+    /// An anchor and an outer boundary state never go into one checkpoint.
+    #[test]
+    #[should_panic(expected = "never coexist")]
+    fn an_anchor_and_an_outer_boundary_state_are_refused_together() {
+        let s = ParticleState::<1>::new(&[]);
+        let rec = RunRecord::default();
+        let _ = Checkpoint::new(
+            Path::new("x.toml"),
+            "",
+            false,
+            &s,
+            Some((&[][..], &[][..])),
+            Some(OuterBoundaryState::default()),
+            &rec,
+        );
     }
 
     #[test]

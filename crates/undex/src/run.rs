@@ -400,7 +400,7 @@ impl Writer<'_> {
     }
 
     /// Write the checkpoint of `sim`'s state and, in 2D/3D, of the anchor of its
-    /// neighbour lists; `sampled`: the record holds a gauge sample of this state,
+    /// neighbour lists, in 1D of its outer pressure boundary (if any); `sampled`: the record holds a gauge sample of this state,
     /// which the checkpoint leaves out (resuming takes it again); `wall_time` is this
     /// segment's wall time so far \[s\].
     fn checkpoint<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>>(
@@ -413,8 +413,15 @@ impl Writer<'_> {
     ) -> std::io::Result<String> {
         let d = self.dir.join("checkpoint");
         std::fs::create_dir_all(&d).map_err(|e| std::io::Error::new(e.kind(), format!("{}: {e}", d.display())))?;
-        let mut c =
-            Checkpoint::new(&self.case.path, &self.case.text, draw_figures, &sim.state, sim.neighbour_anchor(), record);
+        let mut c = Checkpoint::new(
+            &self.case.path,
+            &self.case.text,
+            draw_figures,
+            &sim.state,
+            sim.neighbour_anchor(),
+            sim.outer_boundary_state(),
+            record,
+        );
         if sampled {
             c.record.gauge_time.pop();
             for p in &mut c.record.gauge_pressure {
@@ -499,11 +506,12 @@ fn run_with<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>>(
     let wall = Instant::now();
     let out = &case.spec.output;
 
-    let (state, mut record, fresh, anchor) = match checkpoint {
+    let (state, mut record, fresh, anchor, outer) = match checkpoint {
         Some(c) => {
             let s = c.state::<D>().map_err(RunError)?;
             let anchor = c.neighbour_anchor::<D>();
-            (s, c.record, false, anchor)
+            let outer = c.outer_boundary_state();
+            (s, c.record, false, anchor, outer)
         }
         None => (
             ParticleState::new(&setup.particles),
@@ -514,6 +522,7 @@ fn run_with<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>>(
             },
             true,
             None,
+            None,
         ),
     };
     let start_step = state.step;
@@ -522,6 +531,12 @@ fn run_with<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>>(
     // them at the same steps and sums in the same order.
     if let Some((x, h)) = anchor {
         sim.restore_neighbour_anchor(&x, &h).map_err(|e| RunError(format!("the checkpoint: {e}")))?;
+    }
+    // 1D: the outer pressure boundary as the interrupted run left it (the spherical
+    // absorbing condition's last values, the work so far), so that this one continues
+    // it and its boundary work covers the whole run.
+    if let Some(b) = outer {
+        sim.restore_outer_boundary_state(b).map_err(|e| RunError(format!("the checkpoint: {e}")))?;
     }
     // The run has started (threads up, state allocated): only now does an earlier
     // run's output go.

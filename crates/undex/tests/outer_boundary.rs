@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{assert_ok, case, gauge_columns, run, summary, temp_dir, undex};
+use common::{assert_ok, case, files, gauge_columns, run, stable_summary, summary, temp_dir, undex};
 use std::path::Path;
 
 const AT_REST: &str = "tests/inputs/good/outer_boundary_at_rest.toml";
@@ -127,4 +127,63 @@ fn check_reports_the_outer_end() {
     assert!(text.contains("1.486926e6 Pa·s/m"), "{text}");
     let o = run(&["check", case(AT_REST).to_str().unwrap()]);
     assert!(String::from_utf8_lossy(&o.stdout).contains("outer end: pressure boundary at p∞ = 1000000 Pa"));
+}
+
+/// Contract: a run with an outer pressure boundary stopped and resumed from its
+/// checkpoint gives the uninterrupted run's outputs byte for byte, and its boundary
+/// work and energy balance are the whole run's. The case: `cases/bubble/tnt_1kg_50m`
+/// (spherical, non-reflecting end at p∞ of 50 m depth) cut to a 1 m sphere, 58
+/// particles and 1 ms (2201 steps), stopped at step 1500, after the shock has reached
+/// the end (0.5 ms), so that the spherical condition's integrated state and the work so
+/// far matter. Before the checkpoint kept the boundary's state, the resumed run gave
+/// a boundary work of −3.03e5 J for −8.31e5 J, an energy balance of −0.13 for 4.3e-4,
+/// and profiles whose pressure differed by up to 4.1 MPa (of 7.3 MPa).
+#[test]
+fn a_resumed_run_with_a_non_reflecting_end_equals_the_uninterrupted_run() {
+    let bubble = "cases/bubble/tnt_1kg_50m/case.toml";
+    let sets = [
+        "region[0].particles=10",
+        "region[1].x_max_m=1.0",
+        "region[1].grading.first_spacing_m=0.005",
+        "region[1].grading.growth=1.05",
+        "region[1].grading.max_spacing_m=0.05",
+        "time.end_s=1e-3",
+        "time.output_interval_s=2.5e-4",
+        "gauge[1].position_m=0.5",
+        "gauge[2].position_m=0.9",
+    ];
+    let full = run_into("outer-resume-full", bubble, &sets);
+    let part = temp_dir("outer-resume-part");
+    let mut cmd = undex();
+    cmd.arg("run").arg(case(bubble)).arg("--out").arg(&part).args(["--force", "-q", "--no-figures"]);
+    for s in sets {
+        cmd.arg("--set").arg(s);
+    }
+    let o = cmd.args(["--stop-after", "1500"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(4), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(summary(&part)["status"], "interrupted");
+    let bytes = std::fs::read(part.join("checkpoint/checkpoint.bin")).unwrap();
+    assert_eq!(&bytes[8..12], &4u32.to_le_bytes(), "a checkpoint with the outer boundary's state");
+    assert_ok(&run(&["resume", part.to_str().unwrap(), "-q"]), "resume");
+    assert_eq!(summary(&part)["status"], "completed");
+    assert_eq!(summary(&full)["steps"], 2201);
+    // every output file byte for byte (profiles, gauges, snapshots), but summary.json
+    // (compared below without timings) and the marker that names the run
+    let outputs = files(&full);
+    assert_eq!(outputs, files(&part), "the same files");
+    assert!(outputs.iter().any(|f| f.starts_with("profiles")) && outputs.iter().any(|f| f.ends_with("gauges.csv")));
+    for f in outputs.iter().filter(|f| !(f.ends_with("summary.json") || f.ends_with(".undex-output"))) {
+        assert!(
+            std::fs::read(full.join(f)).unwrap() == std::fs::read(part.join(f)).unwrap(),
+            "{} differs",
+            f.display()
+        );
+    }
+    let (cf, cp) = (&summary(&full)["conservation"], &summary(&part)["conservation"]);
+    assert!(cf["boundary_work_j"].as_f64().unwrap() < -1e5, "{cf}");
+    assert_eq!(cf["boundary_work_j"], cp["boundary_work_j"]);
+    assert_eq!(cf["relative_energy_balance"], cp["relative_energy_balance"]);
+    assert_eq!(stable_summary(&full), stable_summary(&part));
+    let _ = std::fs::remove_dir_all(&full);
+    let _ = std::fs::remove_dir_all(&part);
 }

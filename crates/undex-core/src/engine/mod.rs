@@ -238,15 +238,28 @@ pub struct Simulation<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> {
 #[derive(Clone, Copy, Debug)]
 struct OuterBoundary {
     condition: OuterPressure,
-    /// The boundary's power on the particles at the last evaluation \[W\], its work so
-    /// far \[J\] (trapezoidal in time), and the half step \[s\] still to be taken at
-    /// the next evaluation's power.
-    power: f64,
-    work: f64,
-    pending: f64,
+    /// Its state now (updated by each evaluation and each step).
+    now: OuterBoundaryState,
+    /// Its state at the start of the current step, before the evaluation of the
+    /// current particle state: what a checkpoint of that state keeps.
+    at_step_start: OuterBoundaryState,
+}
+
+/// The dynamic state of an outer pressure boundary (`Simulation::set_outer_pressure`),
+/// which a checkpoint keeps so that a resumed run continues it bit for bit
+/// (`Simulation::outer_boundary_state`, `Simulation::restore_outer_boundary_state`).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct OuterBoundaryState {
+    /// The boundary's power on the particles at the last evaluation \[W\] (per unit
+    /// area in planar runs).
+    pub power: f64,
+    /// Its work on the particles since the start of the run \[J\] (trapezoidal in time).
+    pub work: f64,
+    /// The half step \[s\] still to be taken at the next evaluation's power.
+    pub pending: f64,
     /// The excess p_b − p∞ \[Pa\] and the end's velocity u_b \[m/s\] at the last
-    /// evaluation (the spherical condition integrates them).
-    last: Option<(f64, f64)>,
+    /// evaluation (the spherical condition integrates them); `None` before the first.
+    pub last: Option<(f64, f64)>,
 }
 
 impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> {
@@ -335,21 +348,51 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
     pub fn set_outer_pressure(&mut self, condition: OuterPressure) {
         assert!(D == 1, "the outer pressure boundary is for 1D runs");
         assert!(!self.evaluated && self.previous_clock.is_none(), "set the outer boundary before the first step");
-        self.outer = Some(OuterBoundary { condition, power: 0.0, work: 0.0, pending: 0.0, last: None });
+        let start = OuterBoundaryState::default();
+        self.outer = Some(OuterBoundary { condition, now: start, at_step_start: start });
+    }
+
+    /// The state of the outer pressure boundary at the start of the current step, that
+    /// is with the current particle state before its evaluation (whether or not it has
+    /// been evaluated since): what a checkpoint of `state` keeps. `None` without one.
+    pub fn outer_boundary_state(&self) -> Option<OuterBoundaryState> {
+        self.outer.as_ref().map(|b| b.at_step_start)
+    }
+
+    /// Continue the outer pressure boundary from `state` (the `outer_boundary_state` of
+    /// the run whose particle state this one was given), after `set_outer_pressure` and
+    /// before the first evaluation.
+    pub fn restore_outer_boundary_state(&mut self, state: OuterBoundaryState) -> Result<(), String> {
+        if self.evaluated || self.previous_clock.is_some() {
+            return Err("the outer boundary's state can only be restored before the first evaluation".to_string());
+        }
+        let Some(b) = self.outer.as_mut() else {
+            return Err("the run has no outer pressure boundary whose state could be restored".to_string());
+        };
+        let OuterBoundaryState { power, work, pending, last } = state;
+        let (p, u) = last.unwrap_or((0.0, 0.0));
+        if ![power, work, pending, p, u].iter().all(|v| v.is_finite()) || pending < 0.0 {
+            return Err(
+                "the outer boundary's state holds a value that is not finite or a negative half step".to_string()
+            );
+        }
+        b.now = state;
+        b.at_step_start = state;
+        Ok(())
     }
 
     /// The work done on the particles by the outer pressure boundary since the start
-    /// of this run (or its resumption from a checkpoint) \[J\] (per unit area in planar
-    /// runs): ∫ Σ_l F_l v_l dt over the end layer, −p∞ ΔV and the absorbing part's
-    /// −∫ Z A u_b² dt. `None` without one.
+    /// of the run \[J\] (per unit area in planar runs; a resumed run's includes the work
+    /// before its checkpoint, `restore_outer_boundary_state`): ∫ Σ_l F_l v_l dt over the
+    /// end layer, −p∞ ΔV and the absorbing part's −∫ Z A u_b² dt. `None` without one.
     pub fn boundary_work(&self) -> Option<f64> {
-        self.outer.as_ref().map(|b| b.work)
+        self.outer.as_ref().map(|b| b.now.work)
     }
 
     /// The outer boundary's part of the rates (after the pair sums): the pressure
     /// p_b = p∞ + Z u_b outside the end layer (`boundary::OuterPressure`).
     fn outer_rates(&mut self) {
-        let Some(b) = self.outer.as_mut() else { return };
+        let Some(OuterBoundary { condition, now: b, .. }) = self.outer.as_mut() else { return };
         let n = self.current.len();
         let mut response = [0.0; LAYER];
         let layer = free_surface_response(&self.geometry, self.scheme.formulation, &self.set, n, &mut response);
@@ -362,9 +405,9 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
         }
         let u_b = if area > 0.0 { flux / area } else { 0.0 };
         let radius = n.checked_sub(1).map_or(0.0, |i| self.state.position[i][0]);
-        let excess = b.condition.excess(b.last, u_b, self.state.previous_dt, radius);
+        let excess = condition.excess(b.last, u_b, self.state.previous_dt, radius);
         b.last = Some((excess, u_b));
-        let p_b = b.condition.pressure + excess;
+        let p_b = condition.pressure + excess;
         for (l, g) in response.iter().enumerate().take(layer) {
             self.rates[n - 1 - l].acceleration[0] -= p_b * g;
         }
@@ -549,8 +592,9 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
         std::mem::swap(&mut self.state.position, &mut self.previous_positions);
         std::mem::swap(&mut self.rates, &mut self.state.previous_rates);
         if let Some(b) = self.outer.as_mut() {
-            b.work += 0.5 * dt * b.power;
-            b.pending = 0.5 * dt;
+            b.now.work += 0.5 * dt * b.now.power;
+            b.now.pending = 0.5 * dt;
+            b.at_step_start = b.now;
         }
         self.reflect_through_symmetry_planes();
         // This step's fields become the last good ones; the next evaluation writes into
