@@ -265,6 +265,19 @@ fn a_radial_velocity_field_points_every_particle_at_the_centre() {
 const SLAB_1D: &str = "cases/liu2003/tnt_slab_in_water/case.toml";
 const SLAB_2D: &str = "cases/verification/tnt_slab_in_water_2d/case.toml";
 
+/// The exact products–water Riemann state of the seed's slab (artificial model) as the
+/// 1D case's analysis reports it: contact pressure p* [Pa], contact velocity u* [m/s],
+/// water shock speed [m/s] (a run of a few steps into `name`).
+fn exact_products_water_state(name: &str) -> (f64, f64, f64) {
+    let reference = run_ok(
+        name,
+        SLAB_1D,
+        &["detonation.model=artificial".into(), "time.end_s=1e-7".into(), "time.output_times_s=[]".into()],
+    );
+    let rs = &reference["key_numbers"]["interface_riemann"];
+    (number(rs, "contact_pressure_pa"), number(rs, "contact_velocity_m_s"), number(rs, "water_shock_speed_m_s"))
+}
+
 /// The 2D code's products–water interface off any axis, on the seed's slab in water run as
 /// a strip of a 2D lattice (symmetry planes at y = 0 and 0.01 m, spacing 1 mm, h = 1.5 Δx),
 /// artificial (constant-volume) model.
@@ -282,14 +295,7 @@ const SLAB_2D: &str = "cases/verification/tnt_slab_in_water_2d/case.toml";
 ///   spacing −0.9 %, its lattice gradient of docs/validation.md §3).
 #[test]
 fn a_2d_slab_in_water_reaches_the_exact_products_water_state() {
-    let reference = run_ok(
-        "slab-reference",
-        SLAB_1D,
-        &["detonation.model=artificial".into(), "time.end_s=1e-7".into(), "time.output_times_s=[]".into()],
-    );
-    let rs = &reference["key_numbers"]["interface_riemann"];
-    let (p_star, u_star, shock) =
-        (number(rs, "contact_pressure_pa"), number(rs, "contact_velocity_m_s"), number(rs, "water_shock_speed_m_s"));
+    let (p_star, u_star, shock) = exact_products_water_state("slab-reference");
     assert!((p_star / 3.3828e9 - 1.0).abs() < 1e-4, "p* = {p_star}");
 
     let out = temp_dir("slab2d-artificial");
@@ -361,14 +367,7 @@ fn front_pressure(time: &[f64], p: &[f64], window: f64) -> f64 {
 ///   and it keeps falling to R/a = 2 (a width that had no effect, as on the strip, fails).
 #[test]
 fn a_slab_of_finite_width_departs_from_the_1d_answer_after_its_edge_signal() {
-    let reference = run_ok(
-        "slab-finite-reference",
-        SLAB_1D,
-        &["detonation.model=artificial".into(), "time.end_s=1e-7".into(), "time.output_times_s=[]".into()],
-    );
-    let rs = &reference["key_numbers"]["interface_riemann"];
-    let (p_star, u_star, shock) =
-        (number(rs, "contact_pressure_pa"), number(rs, "contact_velocity_m_s"), number(rs, "water_shock_speed_m_s"));
+    let (p_star, u_star, shock) = exact_products_water_state("slab-finite-reference");
     // the seed's polynomial water (data/materials/water_liu2003.toml) in compression:
     // p = a1 μ + a2 μ² + a3 μ³ + (b0 + b1 μ) ρ0 e, μ = ρ/ρ0 − 1
     let (a1, a2, a3, b0, b1, rho0) = (2.2e9, 9.54e9, 1.457e10, 0.28, 0.28, 1000.0);
