@@ -79,6 +79,13 @@ fn take(params: &BTreeMap<String, f64>, key: &str) -> Result<f64, MaterialError>
         .ok_or_else(|| MaterialError { field: format!("parameters.{key}"), message: "is required".to_string() })
 }
 
+/// A liquid EOS's keys: `required`, and the optional cavitation floor `pressure_floor_pa`.
+fn check_liquid_keys(params: &BTreeMap<String, f64>, required: &[&str]) -> Result<(), MaterialError> {
+    let mut allowed = required.to_vec();
+    allowed.push("pressure_floor_pa");
+    check_keys(params, &allowed, required)
+}
+
 fn check_keys(params: &BTreeMap<String, f64>, allowed: &[&str], required: &[&str]) -> Result<(), MaterialError> {
     for k in params.keys() {
         if !allowed.contains(&k.as_str()) {
@@ -132,10 +139,7 @@ pub fn build_material(name: &str, spec: &MaterialSpec) -> Result<Material, Mater
             )?)
         }
         EosKind::WaterPolynomial => {
-            let required = ["a1_pa", "a2_pa", "a3_pa", "b0", "b1", "reference_density_kg_m3"];
-            let mut allowed = required.to_vec();
-            allowed.push("pressure_floor_pa");
-            check_keys(p, &allowed, &required)?;
+            check_liquid_keys(p, &["a1_pa", "a2_pa", "a3_pa", "b0", "b1", "reference_density_kg_m3"])?;
             let w = WaterPolynomial {
                 a1: take(p, "a1_pa")?,
                 a2: take(p, "a2_pa")?,
@@ -149,10 +153,7 @@ pub fn build_material(name: &str, spec: &MaterialSpec) -> Result<Material, Mater
             Eos::WaterPolynomial(w)
         }
         EosKind::Tait => {
-            let required = ["exponent_n", "b_pa", "reference_density_kg_m3"];
-            let mut allowed = required.to_vec();
-            allowed.push("pressure_floor_pa");
-            check_keys(p, &allowed, &required)?;
+            check_liquid_keys(p, &["exponent_n", "b_pa", "reference_density_kg_m3"])?;
             let t = Tait {
                 n: take(p, "exponent_n")?,
                 b: take(p, "b_pa")?,
@@ -163,10 +164,7 @@ pub fn build_material(name: &str, spec: &MaterialSpec) -> Result<Material, Mater
             Eos::Tait(t)
         }
         EosKind::MieGruneisen => {
-            let required = ["sound_speed_m_s", "hugoniot_slope", "gruneisen_gamma", "reference_density_kg_m3"];
-            let mut allowed = required.to_vec();
-            allowed.push("pressure_floor_pa");
-            check_keys(p, &allowed, &required)?;
+            check_liquid_keys(p, &["sound_speed_m_s", "hugoniot_slope", "gruneisen_gamma", "reference_density_kg_m3"])?;
             let m = MieGruneisen {
                 c0: take(p, "sound_speed_m_s")?,
                 s: take(p, "hugoniot_slope")?,

@@ -28,9 +28,9 @@ use undex_core::gauge_analysis::{analyse_pulse, PulseAnalysis};
 /// Gauges closer in distance than this (relative) share a ring.
 const SAME_DISTANCE: f64 = 1e-3;
 
-/// One gauge of a ring: its name, polar angle \[rad\] and pulse.
+/// One gauge of a ring: its index in the case, polar angle \[rad\] and pulse.
 struct Direction {
-    name: String,
+    gauge: usize,
     angle: f64,
     pulse: Option<PulseAnalysis>,
 }
@@ -67,7 +67,7 @@ pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, Str
     let solid = d == 3 || case.geometry() == GeometryKind::Axisymmetric;
 
     // gauges by distance, then by angle
-    let mut gauges: Vec<(f64, Direction, usize)> = Vec::new();
+    let mut gauges: Vec<(f64, Direction)> = Vec::new();
     for (k, g) in case.gauges.iter().enumerate() {
         let rel: Vec<f64> = g.position.iter().zip(&centre).map(|(x, c)| x - c).collect();
         let distance = rel.iter().map(|v| v * v).sum::<f64>().sqrt();
@@ -77,25 +77,26 @@ pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, Str
         let angle = (rel[axis] / distance).clamp(-1.0, 1.0).acos();
         let pulse = analyse_pulse(&record.gauge_time, &record.gauge_pressure[k], rho_w, c_w)
             .filter(|p| p.peak_pressure > 0.0 && p.peak_time < 0.98 * t_end);
-        gauges.push((distance, Direction { name: g.name.clone(), angle, pulse }, k));
+        gauges.push((distance, Direction { gauge: k, angle, pulse }));
     }
     gauges.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.angle.total_cmp(&y.1.angle)));
-    let mut rings: Vec<(f64, Vec<(Direction, usize)>)> = Vec::new();
-    for (distance, direction, k) in gauges {
+    let mut rings: Vec<(f64, Vec<Direction>)> = Vec::new();
+    for (distance, direction) in gauges {
         match rings.last_mut() {
-            Some((r, dirs)) if (distance - *r).abs() <= SAME_DISTANCE * *r => dirs.push((direction, k)),
-            _ => rings.push((distance, vec![(direction, k)])),
+            Some((r, dirs)) if (distance - *r).abs() <= SAME_DISTANCE * *r => dirs.push(direction),
+            _ => rings.push((distance, vec![direction])),
         }
     }
+    // within a ring the distances differ by up to SAME_DISTANCE: sort by angle alone
     for (_, dirs) in &mut rings {
-        dirs.sort_by(|x, y| x.0.angle.total_cmp(&y.0.angle));
+        dirs.sort_by(|x, y| x.angle.total_cmp(&y.angle));
     }
 
     let opt = super::underwater::opt;
     let deg = |rad: f64| (rad.to_degrees() * 1e6).round() / 1e6;
     let mut out = Vec::new();
-    for (distance, dirs) in &rings {
-        let (lo, hi) = (dirs[0].0.angle, dirs[dirs.len() - 1].0.angle);
+    for (distance, directions) in &rings {
+        let (lo, hi) = (directions[0].angle, directions[directions.len() - 1].angle);
         let covers = if lo < 1e-6 && hi > PI - 1e-6 {
             Some(1.0)
         } else if mirrored && lo < 1e-6 && (hi - PI / 2.0).abs() < 1e-6 {
@@ -103,15 +104,13 @@ pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, Str
         } else {
             None
         };
-        let directions: Vec<Direction> =
-            dirs.iter().map(|(d, _)| Direction { name: d.name.clone(), angle: d.angle, pulse: d.pulse }).collect();
         let peaks: Vec<(f64, f64)> =
             directions.iter().filter_map(|d| d.pulse.map(|p| (d.angle, p.peak_pressure))).collect();
         let min = peaks.iter().copied().min_by(|x, y| x.1.total_cmp(&y.1));
         let max = peaks.iter().copied().max_by(|x, y| x.1.total_cmp(&y.1));
         let over_sphere = |f: fn(&PulseAnalysis) -> f64| {
             let factor = covers.filter(|_| solid)?;
-            let (integral, weight) = solid_angle_integral(&directions, f)?;
+            let (integral, weight) = solid_angle_integral(directions, f)?;
             Some((factor * integral, factor * weight))
         };
         let mean_peak = over_sphere(|p| p.peak_pressure).map(|(i, w)| i / w);
@@ -121,11 +120,10 @@ pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, Str
         let truncated = directions.iter().any(|d| d.pulse.is_some_and(|p| p.window_truncated));
         let entries: Vec<Value> = directions
             .iter()
-            .zip(dirs)
-            .map(|(d, (_, k))| {
+            .map(|d| {
                 json!({
-                    "name": d.name,
-                    "position_m": case.gauges[*k].position,
+                    "name": case.gauges[d.gauge].name,
+                    "position_m": case.gauges[d.gauge].position,
                     "polar_angle_deg": deg(d.angle),
                     "peak_pressure_pa": opt(d.pulse.map(|p| p.peak_pressure)),
                     "peak_time_s": opt(d.pulse.map(|p| p.peak_time)),
@@ -168,7 +166,7 @@ mod tests {
         values
             .iter()
             .map(|&(deg, v)| Direction {
-                name: String::new(),
+                gauge: 0,
                 angle: deg.to_radians(),
                 pulse: Some(PulseAnalysis {
                     peak_pressure: v,
