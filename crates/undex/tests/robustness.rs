@@ -172,11 +172,12 @@ fn leaving_the_domain_is_diagnosed() {
 fn a_closed_pipe_ends_a_listing_quietly() {
     use std::os::unix::process::ExitStatusExt;
     use std::process::Stdio;
-    let mut child =
-        undex().arg("materials").stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().expect("undex starts");
-    // Close the read end before undex writes: every print meets a pipe without a reader.
-    drop(child.stdout.take());
-    let out = child.wait_with_output().unwrap();
+    // The read end is closed before undex starts, so every print meets a pipe without a
+    // reader. (Closing it after the spawn raced undex's first print: a fast child filled
+    // the pipe's buffer first and exited 0.)
+    let (reader, writer) = std::io::pipe().expect("a pipe");
+    drop(reader);
+    let out = undex().arg("materials").stdout(writer).stderr(Stdio::piped()).output().expect("undex runs");
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(!stderr.contains("panicked"), "{stderr}");
     assert_eq!(out.status.signal(), Some(libc_sigpipe()), "{:?}: {stderr}", out.status);
