@@ -583,7 +583,8 @@ fn free_gas_conserves_mass_momentum_and_energy() {
 /// uneven spacing with irregular velocities and pressures, compressing and expanding
 /// pairs (artificial viscosity on), mirror particles at the centre — for both
 /// formulations, with and without artificial conduction, with the viscosity or the
-/// pairwise Riemann solver (`viscosity::riemann`). Tolerance: 1e-12 of
+/// pairwise Riemann solver (`viscosity::riemann`), on every pair or on the pairs of one
+/// of two materials (`SchemeConfig::riemann_materials`). Tolerance: 1e-12 of
 /// Σ m (|v·Dv/Dt| + |Du/Dt|) (round-off). The earlier source-term form (−2pv/(ρr) per
 /// particle) missed it by 6.5e-3 of that scale on this state (seed form).
 #[test]
@@ -631,6 +632,36 @@ fn spherical_heating_equals_the_work_of_the_forces() {
                 conduction.is_some()
             );
         }
+    }
+    // The solver on the outer of two materials only (`SchemeConfig::riemann_materials`):
+    // viscosity pairs inside, solver pairs across the contact and outside.
+    let mut two = particles.clone();
+    for p in &mut two[n / 2..] {
+        p.material = 1;
+    }
+    let riemann = Some(RiemannSolver::default());
+    for formulation in [Formulation::Standard, Formulation::DensityWeighted] {
+        let scheme =
+            SchemeConfig { formulation, riemann, riemann_materials: vec![false, true], ..SchemeConfig::default() };
+        let mut s = Simulation::new(
+            Spherical,
+            SortedSweep::default(),
+            scheme,
+            vec![gas(), Material { name: "outer gas".into(), ..gas() }],
+            None,
+            vec![Boundary::Symmetry(SymmetryPlane::new([0.0], [1.0]))],
+            None,
+            ParticleState::new(&two),
+            true,
+        );
+        s.evaluate().unwrap();
+        let (mut sum, mut scale) = (0.0, 0.0);
+        for ((f, r), m) in s.current().iter().zip(s.rates()).zip(&s.state.mass) {
+            let (work, heat) = (m * f.velocity[0] * r.acceleration[0], m * r.specific_energy);
+            sum += work + heat;
+            scale += work.abs() + heat.abs();
+        }
+        assert!(sum.abs() < 1e-12 * scale, "{formulation:?}, solver on one material: {sum:e} of {scale:e}");
     }
 }
 

@@ -96,6 +96,9 @@ pub struct InteractionSet<const D: usize> {
     /// pairwise Riemann solver; empty unless it is on (`engine::gradients`).
     pub slope_p: Vec<f64>,
     pub slope_v: Vec<f64>,
+    /// Per real particle: whether the Riemann solver applies to its pairs
+    /// (`SchemeConfig::riemann_materials`); empty: to every pair.
+    pub riemann_on: Vec<bool>,
     /// Per real particle: the gradient sums; scratch.
     pub(super) slope_scratch: Vec<[f64; 3]>,
     /// (source particle, set of boundaries as a bit mask, mirrored position[0]) of each
@@ -276,6 +279,15 @@ impl<const D: usize> InteractionSet<D> {
             *d = PairData::new(&self.x[k], d.v, s, d.m);
             self.active[k] = is_active(&d.v, d.p);
         }
+    }
+
+    /// Whether the pair (a, b) of entries uses the Riemann solver (when it is on): when
+    /// either particle's material is one of the solver's.
+    #[inline(always)]
+    pub fn riemann_applies(&self, a: usize, b: usize) -> bool {
+        self.riemann_on.is_empty()
+            || self.riemann_on[self.source[a] as usize]
+            || self.riemann_on[self.source[b] as usize]
     }
 
     pub fn len(&self) -> usize {

@@ -147,6 +147,12 @@ pub struct SchemeConfig {
     /// (`viscosity::riemann`; off in the seed's scheme). The time step keeps the
     /// viscosity's rule.
     pub riemann: Option<RiemannSolver>,
+    /// With the Riemann solver: per material (index), whether the solver applies to its
+    /// pairs. A pair uses it when either particle's material does; a pair of two other
+    /// materials keeps the viscosity's Π_ij (and its time-step term). Empty: every pair.
+    /// Both pair terms are antisymmetric and share their heat equally, so mixing them
+    /// keeps conservation pair by pair.
+    pub riemann_materials: Vec<bool>,
     /// Smallest acceptable time step \[s\]; a smaller one stops the run (default
     /// 1e-15 s, a femtosecond: far below any step of a detonation or shock in
     /// condensed matter at millimetre resolution, ~1e-8 s, so only a collapse reaches it).
@@ -166,6 +172,7 @@ impl Default for SchemeConfig {
             viscosity: MonaghanViscosity::default(),
             conduction: None,
             riemann: None,
+            riemann_materials: Vec::new(),
             min_time_step: 1e-15,
         }
     }
@@ -525,6 +532,11 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
         }
         if D == 1 && self.scheme.riemann.is_some_and(|r| r.limiter != Limiter::FirstOrder) {
             gradients::compute(&self.geometry, &self.lists, &mut self.set, self.current.len());
+        }
+        if self.scheme.riemann.is_some() && !self.scheme.riemann_materials.is_empty() {
+            let on = &self.scheme.riemann_materials;
+            self.set.riemann_on.clear();
+            self.set.riemann_on.extend(self.state.material.iter().map(|&k| on[k as usize]));
         }
         let totals = rates::compute(&self.geometry, &self.lists, &self.scheme, &self.set, &mut self.rates);
         self.outer_rates();

@@ -127,8 +127,8 @@ fn shared<const D: usize, G: Geometry<D>>(
         if v_dot_x < 0.0 || v_dot_x.is_nan() || scheme.conduction.is_some() { 2.0 / (da.rho + db.rho) } else { 0.0 };
     let v = scheme.viscosity.term_with_inverse_density(v_dot_x, g.r2, h_ab, 0.5 * (da.c + db.c), inv_rho_mean);
     let (pi, w_star, step_speed) = match &scheme.riemann {
-        None => (v.pi, [0.0; D], scheme.viscosity.beta * v.mu_abs),
-        Some(solver) => riemann_term(solver, set, a, b, &g),
+        Some(solver) if set.riemann_applies(a, b) => riemann_term(solver, set, a, b, &g),
+        _ => (v.pi, [0.0; D], scheme.viscosity.beta * v.mu_abs),
     };
     Some(SharedPair { g, pi, step_speed, inv_rho_mean, w_star })
 }
@@ -590,6 +590,43 @@ mod tests {
         // The tail at rest really is skipped by both: its rates are exactly zero.
         assert_eq!(pairwise_rates[n - 1].density, 0.0, "{what}");
         assert_eq!(gather_rates[n - 1].acceleration[0], 0.0, "{what}");
+    }
+
+    /// Contract (`SchemeConfig::riemann_materials`): with the solver on the outer of two
+    /// materials, a particle of the inner one whose neighbours are all of its own
+    /// material gets the viscosity's rates, and a particle of the outer one (all of
+    /// whose pairs touch the solver's material) the solver's. Reference: the same state
+    /// with the viscosity alone and with the solver on every pair, spherical, with the
+    /// centre's mirror. Tolerance: none (bits: the same terms in the same order).
+    #[test]
+    fn the_riemann_solver_applies_to_the_pairs_of_its_materials_only() {
+        let n = 300;
+        let rates_of = |scheme: SchemeConfig| {
+            let mut state = rough_state(n, true);
+            for m in &mut state.material[n / 2..] {
+                *m = 1;
+            }
+            let materials = vec![gas(), Material { name: "outer".into(), ..gas() }];
+            let mirror = vec![Boundary::Symmetry(SymmetryPlane::new([0.0], [1.0]))];
+            let mut sim =
+                Simulation::new(Spherical, SortedSweep::default(), scheme, materials, None, mirror, None, state, true);
+            sim.evaluate().unwrap();
+            sim.rates.iter().map(|r| [r.density, r.acceleration[0], r.specific_energy, r.time_step]).collect::<Vec<_>>()
+        };
+        let weighted = SchemeConfig { formulation: Formulation::DensityWeighted, ..Default::default() };
+        let riemann = Some(RiemannSolver::default());
+        let viscosity = rates_of(weighted.clone());
+        let solver = rates_of(SchemeConfig { riemann, ..weighted.clone() });
+        let mixed = rates_of(SchemeConfig { riemann, riemann_materials: vec![false, true], ..weighted });
+        // Inner particles more than a support (2h < 5 spacings here) from the outer material.
+        for i in 0..n / 2 - 10 {
+            assert_eq!(mixed[i], viscosity[i], "inner particle {i}");
+        }
+        for i in n / 2..n {
+            assert_eq!(mixed[i], solver[i], "outer particle {i}");
+        }
+        // The two pair terms really differ on this state (the test can fail).
+        assert!((0..n / 2 - 10).any(|i| viscosity[i] != solver[i]));
     }
 
     /// Contract: the pairwise loop gives the same bits whatever its blocks (one task

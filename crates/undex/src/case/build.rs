@@ -676,7 +676,7 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
 
     // --- scheme
     let s = &spec.scheme;
-    let scheme = SchemeConfig {
+    let mut scheme = SchemeConfig {
         h_factor: ck.positive("scheme.h_factor", s.h_factor)?,
         smoothing_length: match s.smoothing_length {
             SmoothingLengthKind::Variable => SmoothingLengthLaw::Density,
@@ -721,6 +721,7 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
                     ("limiter", s.viscosity.limiter.is_some()),
                     ("shock_slope", s.viscosity.shock_slope.is_some()),
                     ("shock_switch", s.viscosity.shock_switch.is_some()),
+                    ("riemann_materials", s.viscosity.riemann_materials.is_some()),
                 ] {
                     if given {
                         return Err(ck.err(
@@ -758,6 +759,8 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
             }
         },
         min_time_step: ck.positive("scheme.min_time_step_s", s.min_time_step_s)?,
+        // Set once the materials are known (below).
+        riemann_materials: Vec::new(),
     };
     if scheme.cfl > 1.0 {
         return Err(ck.err(
@@ -815,6 +818,9 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
     }
     if materials.len() > u16::MAX as usize {
         return Err(ck.err("region", "too many materials"));
+    }
+    if let Some(names) = &spec.scheme.viscosity.riemann_materials {
+        scheme.riemann_materials = riemann_materials(&ck, names, &materials)?;
     }
 
     for (i, r) in spec.regions.iter().enumerate() {
@@ -990,13 +996,18 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
                 spec.case.dimension
             ));
         } else if spec.case.geometry == GeometryKind::Spherical {
-            warnings.push(
-                "scheme.viscosity.model = \"riemann\" is experimental in spherical geometry: the 137 kg sphere \
-                 fails at 6.8 ms with the default shock_slope (its innermost product shells collapse); \
-                 with shock_slope = 60 it finishes \
-                 (docs/validation.md §5.1)"
-                    .to_string(),
-            );
+            let on = &scheme.riemann_materials;
+            let on_products =
+                materials.iter().enumerate().any(|(k, m)| m.explosive.is_some() && (on.is_empty() || on[k]));
+            if on_products {
+                warnings.push(
+                    "scheme.viscosity.model = \"riemann\" on the products is experimental in spherical geometry: \
+                     the 137 kg sphere fails at 6.8 ms with the default shock_slope (its innermost product shells \
+                     collapse); with scheme.viscosity.riemann_materials naming the water alone it finishes \
+                     (docs/validation.md §5.1)"
+                        .to_string(),
+                );
+            }
         }
     }
 
@@ -1013,4 +1024,27 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
         warnings,
         ambient_pressure_pa: ambient_pa,
     })
+}
+
+/// `scheme.viscosity.riemann_materials`: per material of the case, whether the Riemann
+/// solver applies to its pairs. Every name must be a material of a region.
+fn riemann_materials(ck: &Checker, names: &[String], materials: &[Material]) -> Result<Vec<bool>, InputError> {
+    let field = "scheme.viscosity.riemann_materials";
+    if names.is_empty() {
+        return Err(ck.err(field, "is empty; leave it out to apply the solver to every material"));
+    }
+    let mut on = vec![false; materials.len()];
+    for (i, name) in names.iter().enumerate() {
+        match materials.iter().position(|m| &m.name == name) {
+            Some(k) => on[k] = true,
+            None => {
+                let known: Vec<&str> = materials.iter().map(|m| m.name.as_str()).collect();
+                return Err(ck.err(
+                    &format!("{field}[{i}]"),
+                    format!("\"{name}\" is not a material of any region; the case's materials: {}", known.join(", ")),
+                ));
+            }
+        }
+    }
+    Ok(on)
 }

@@ -207,6 +207,11 @@ pub struct ViscositySpec {
     /// blends the reconstructed states towards the first-order ones on strong jumps
     /// (default 20, must be >= 0; 0: off).
     pub shock_switch: Option<f64>,
+    /// "riemann" only: the materials (names, as in `[[region]] material`) whose pairs
+    /// use the solver; a pair uses it when either particle is of one of them, and a pair
+    /// of two others keeps the Monaghan viscosity (alpha, beta, eta_factor). Default:
+    /// every material.
+    pub riemann_materials: Option<Vec<String>>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
@@ -227,6 +232,7 @@ impl Default for ViscositySpec {
             limiter: None,
             shock_slope: None,
             shock_switch: None,
+            riemann_materials: None,
         }
     }
 }
