@@ -167,21 +167,21 @@ fn first_water_shock_matches_the_interface_riemann_problem() {
     assert!(err.abs() < 0.03, "relative error {err}");
 }
 
-/// `--set` overrides that halve every particle spacing of a case: particle counts
-/// doubled; in a graded region the spacing grows linearly with the distance d from its
-/// start, Δx = Δx_0 + (g − 1) d, so Δx_0, (g − 1) and the cap are halved.
-fn halved_spacings(rel: &str) -> Vec<String> {
+/// `--set` overrides that scale every particle spacing of a case by `f`: particle counts
+/// divided by f; in a graded region the spacing grows linearly with the distance d from
+/// its start, Δx = Δx_0 + (g − 1) d, so Δx_0, (g − 1) and the cap are scaled by f.
+fn scaled_spacings(rel: &str, f: f64) -> Vec<String> {
     let spec: toml::Table = std::fs::read_to_string(case(rel)).unwrap().parse().unwrap();
     let mut sets = Vec::new();
     for (i, r) in spec["region"].as_array().unwrap().iter().enumerate() {
         if let Some(n) = r.get("particles").and_then(|v| v.as_integer()) {
-            sets.push(format!("region[{i}].particles={}", 2 * n));
+            sets.push(format!("region[{i}].particles={}", (n as f64 / f).round()));
         }
         if let Some(g) = r.get("grading") {
             let get = |k: &str| g[k].as_float().unwrap();
-            sets.push(format!("region[{i}].grading.first_spacing_m={:e}", 0.5 * get("first_spacing_m")));
-            sets.push(format!("region[{i}].grading.growth={}", 1.0 + 0.5 * (get("growth") - 1.0)));
-            sets.push(format!("region[{i}].grading.max_spacing_m={:e}", 0.5 * get("max_spacing_m")));
+            sets.push(format!("region[{i}].grading.first_spacing_m={:e}", f * get("first_spacing_m")));
+            sets.push(format!("region[{i}].grading.growth={}", 1.0 + f * (get("growth") - 1.0)));
+            sets.push(format!("region[{i}].grading.max_spacing_m={:e}", f * get("max_spacing_m")));
         }
     }
     sets
@@ -209,7 +209,7 @@ fn real_peaks(name: &str, rel: &str, end_s: f64, extra: &[String], gauges: &[&st
 fn check_peaks_converged(name: &str, rel: &str, end_s: f64) {
     let gauges = ["R/a=2.5", "R/a=10"];
     let case_peaks = real_peaks(&format!("{name}-x1"), rel, end_s, &[], &gauges);
-    let fine_peaks = real_peaks(&format!("{name}-x05"), rel, end_s, &halved_spacings(rel), &gauges);
+    let fine_peaks = real_peaks(&format!("{name}-x05"), rel, end_s, &scaled_spacings(rel, 0.5), &gauges);
     for ((g, p), q) in gauges.iter().zip(&case_peaks).zip(&fine_peaks) {
         let change = q / p - 1.0;
         eprintln!("{name} {g}: {p:.4e} Pa, halved spacing {q:.4e} Pa ({:+.2} %)", 100.0 * change);
@@ -229,6 +229,47 @@ fn sphere_peaks_change_by_less_than_3_percent_when_the_resolution_doubles() {
 #[test]
 fn slab_in_water_peaks_change_by_less_than_3_percent_when_the_resolution_doubles() {
     check_peaks_converged("slab-water", "cases/liu2003/tnt_slab_in_water/case.toml", 3.2e-4);
+}
+
+/// Reference: the in-project Lagrangian finite-difference hydrocode on the same model
+/// (JWL products with the ramp burn, the paper's polynomial water; docs/validation.md
+/// §10), its Richardson values from 8, 4 and 2 mm zones with the Christensen-limited
+/// viscosity: 287.0, 108.3, 43.2, 25.9 and 13.9 MPa at R/a = 5, 10, 20, 30 and 50.
+/// Measure: the peaks of the far-field case (`cases/underwater/tnt_sphere_137kg_far_field`,
+/// real model) at 4 and 2 times its spacings (about 830 and 1670 shells), extrapolated to
+/// zero spacing at first order, 2 p(2×) − p(4×): the order its own study observes at 1,
+/// 1/2 and 1/4 times the spacings (case README). Tolerance 3 % (measured −1.8, −0.4,
+/// −1.0, −1.5, −2.2 %; at the case's own spacing the peaks are −1.9 to −4.0 %). Also:
+/// the peaks rise with resolution, and energy is kept to 1e-3. The paper's scheme
+/// (`cases/liu2003/tnt_sphere_137kg`) extrapolated the same way is −4.6 % at R/a = 10
+/// and −17 to −28 % from 20 to 50.
+#[test]
+fn far_field_sphere_peaks_extrapolate_to_the_finite_difference_peaks() {
+    let rel = "cases/underwater/tnt_sphere_137kg_far_field/case.toml";
+    let gauges = ["R/a=5", "R/a=10", "R/a=20", "R/a=30", "R/a=50"];
+    let fd_mpa = [287.0, 108.3, 43.2, 25.9, 13.9];
+    let peaks = |f: f64| -> Vec<f64> {
+        let mut sets = scaled_spacings(rel, f);
+        sets.push("time.output_times_s=[]".into());
+        let s = run_case(&format!("far-field-x{f}"), rel, &sets);
+        let de = s["conservation"]["relative_energy_change"].as_f64().unwrap();
+        assert!(de.abs() < 1e-3, "spacing × {f}: relative energy change {de:e}");
+        gauges.iter().map(|g| gauge(&s, g)["peak_pressure_pa"].as_f64().unwrap() / 1e6).collect()
+    };
+    let (coarse, fine) = (peaks(4.0), peaks(2.0));
+    for (k, g) in gauges.iter().enumerate() {
+        let extrapolated = 2.0 * fine[k] - coarse[k];
+        let deviation = extrapolated / fd_mpa[k] - 1.0;
+        eprintln!(
+            "{g}: {:.2} / {:.2} MPa at 4× / 2× the spacing, extrapolated {extrapolated:.2} MPa, FD {} MPa ({:+.2} %)",
+            coarse[k],
+            fine[k],
+            fd_mpa[k],
+            100.0 * deviation
+        );
+        assert!(fine[k] > coarse[k], "{g}: the peak does not rise with resolution");
+        assert!(deviation.abs() < 0.03, "{g}: extrapolated peak {:+.2} % from the FD hydrocode", 100.0 * deviation);
+    }
 }
 
 /// Reference: Cole's similitude law for TNT (experiment; fitted for about
