@@ -34,6 +34,9 @@ pub use study::Job;
 pub const SLAB_DETONATION: &str = include_str!("../../../../cases/liu2003/tnt_slab_detonation/case.toml");
 pub const SLAB_IN_WATER: &str = include_str!("../../../../cases/liu2003/tnt_slab_in_water/case.toml");
 pub const SPHERE: &str = include_str!("../../../../cases/liu2003/tnt_sphere_137kg/case.toml");
+/// The 137 kg sphere with a converged far field (not the paper's scheme; the study runs it
+/// beside the paper's).
+pub const SPHERE_FAR_FIELD: &str = include_str!("../../../../cases/underwater/tnt_sphere_137kg_far_field/case.toml");
 
 /// Check every run's case (the study's overrides applied) before anything runs; a case
 /// the study's overrides break is blamed on the study file's field that holds them.

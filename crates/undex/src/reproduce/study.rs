@@ -16,10 +16,11 @@ pub const DEFAULT_STUDY: &str = "studies/liu2003.toml";
 /// The default study and its cases as they were when undex was built, for a
 /// `undex reproduce` run where there is no `studies/liu2003.toml` (outside a checkout).
 const BUILTIN_STUDY: &str = include_str!("../../../../studies/liu2003.toml");
-const BUILTIN_CASES: [(&str, &str); 3] = [
+const BUILTIN_CASES: [(&str, &str); 4] = [
     ("cases/liu2003/tnt_slab_detonation/case.toml", super::SLAB_DETONATION),
     ("cases/liu2003/tnt_slab_in_water/case.toml", super::SLAB_IN_WATER),
     ("cases/liu2003/tnt_sphere_137kg/case.toml", super::SPHERE),
+    ("cases/underwater/tnt_sphere_137kg_far_field/case.toml", super::SPHERE_FAR_FIELD),
 ];
 
 /// The detonation models a job may run.
@@ -527,8 +528,8 @@ mod tests {
         assert_eq!(normalize(Path::new("a/..")), PathBuf::from("."));
     }
 
-    /// The checkout's study parses, its jobs are the seven runs of the paper's study on
-    /// the cases on disk, and every run's case builds, with and without --quick. The
+    /// The checkout's study parses, its jobs are the seven runs of the paper's study and
+    /// the two of the converged far-field sphere on the cases on disk, and every run's case builds, with and without --quick. The
     /// built-in copy is that file, with those cases.
     #[test]
     fn the_default_study_runs_the_cases_on_disk() {
@@ -540,6 +541,8 @@ mod tests {
             assert_eq!(
                 labels,
                 [
+                    "sphere_far_field/real",
+                    "sphere_far_field/artificial",
                     "sphere/real",
                     "sphere/artificial",
                     "slab_in_water/real",
@@ -556,11 +559,13 @@ mod tests {
             }
             let cases = super::super::build_cases(&st).unwrap();
             // The h = 2 Δx variant is the slab with its own scheme, 2000 particles (400 quick).
-            let h2 = &cases[6];
+            let h2 = &cases[8];
             assert_eq!(h2.spec.scheme.h_factor, 2.0);
             assert_eq!(h2.particle_count(), if quick { 400 } else { 2000 });
-            assert_eq!(cases[5].spec.time.end_s, 2e-6, "the artificial slab stops at 2 µs");
-            assert_eq!(st.claims.len(), 12);
+            assert_eq!(cases[7].spec.time.end_s, 2e-6, "the artificial slab stops at 2 µs");
+            // The far-field sphere keeps its own scheme under the study's overrides.
+            assert_eq!(cases[0].spec.scheme.h_factor, 2.0);
+            assert_eq!(st.claims.len(), 17);
         }
         let on_disk = std::fs::read_to_string(&path).unwrap();
         assert_eq!(on_disk, BUILTIN_STUDY);
