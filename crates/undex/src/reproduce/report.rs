@@ -116,6 +116,16 @@ fn describe_eos(eos: &undex_core::eos::Eos) -> String {
     }
 }
 
+/// How a run's pairs dissipate: the paper's viscosity, or the Riemann solver (on the
+/// pairs with a particle of the listed materials; the others keep the viscosity).
+fn dissipation(v: &crate::case::schema::ViscositySpec) -> String {
+    match (v.model, &v.riemann_materials) {
+        (crate::case::schema::ViscosityModel::Monaghan, _) => "Monaghan viscosity".to_string(),
+        (_, None) => "Riemann solver".to_string(),
+        (_, Some(m)) => format!("Riemann solver on pairs with {}; viscosity elsewhere", m.join(", ")),
+    }
+}
+
 /// The methods: the scheme every run shares, then each run's settings and its materials,
 /// all read from the cases as run (so `--set` and `--quick` show).
 fn methods(w: &mut String, done: &[Done]) {
@@ -131,11 +141,12 @@ fn methods(w: &mut String, done: &[Done]) {
          The real detonation model lights each explosive particle when the front, moving at the detonation \
          velocity D from the initiation point, reaches it (burn fraction F, p = F·p_JWL); the artificial model \
          starts the whole charge as products at ρ0 and E0. Each run's settings, where they depart from the \
-         paper's (h = 1.5 Δx, CFL 0.3, continuity density, the paper's equations):\n"
+         paper's (h = 1.5 Δx, CFL 0.3, continuity density, the paper's equations, the viscosity on every pair; \
+         the Riemann solver is Parshikov & Medin's (2002) pairwise acoustic one in the place of the viscosity):\n"
     );
     let _ = writeln!(
         w,
-        "| run | geometry | particles | density | equations | h/Δx | h law | CFL | α | β | η/h | heat conduction | burn | end [ms] |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+        "| run | geometry | particles | density | equations | h/Δx | h law | CFL | pair dissipation | α | β | η/h | heat conduction | burn | end [ms] |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     );
     for d in done {
         let (sc, spec) = (&d.case.spec.scheme, &d.case.spec);
@@ -153,7 +164,7 @@ fn methods(w: &mut String, done: &[Done]) {
         };
         let _ = writeln!(
             w,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             d.job.label(),
             format!("{:?}", d.case.geometry()).to_lowercase(),
             d.case.particle_count(),
@@ -172,6 +183,7 @@ fn methods(w: &mut String, done: &[Done]) {
                 SmoothingLengthKind::VariableNotBelowInitial => "variable, not below initial",
             },
             n(sc.cfl),
+            dissipation(v),
             n(v.alpha),
             n(v.beta),
             n(v.eta_factor),
@@ -336,7 +348,7 @@ pub fn write(
         let _ = writeln!(w, "| first water shock pressure (slab, artificial, {}) [Pa] | {} | {} | {} | exact Riemann problem products/water |", k["gauge"].as_str().unwrap_or("?"), g(&k["first_water_shock_pressure_pa"]), g(&k["contact_pressure_pa"]), pct(k["relative_error"].as_f64()));
     }
     // How far out the models agree, within the tolerance of the study's far-field claim.
-    for name in ["slab_in_water", "sphere"] {
+    for name in ["slab_in_water", "sphere", "sphere_far_field"] {
         let Some(c) = study.claims.iter().find(|c| c.id == "far_field_agreement" && c.job == name) else {
             continue;
         };
@@ -355,6 +367,10 @@ pub fn write(
     for (study, title) in [
         ("slab_in_water", "TNT slab in water (a = 0.1 m; R from the detonation end)"),
         ("sphere", "137 kg TNT sphere in water (a = charge radius; R from the centre)"),
+        (
+            "sphere_far_field",
+            "137 kg TNT sphere in water, converged far field (Riemann solver in the water, h = 2 Δr; a = charge radius; R from the centre)",
+        ),
     ] {
         let (Some(r), Some(a)) = (find(done, study, "real"), find(done, study, "artificial")) else {
             continue;
@@ -370,7 +386,7 @@ pub fn write(
              until p falls to p_m/e; I = ∫p dt and E = ∫p² dt/(ρ_w c_w), the impulse and energy flux density, from the \
              arrival to the peak + 6.7 θ (Cole's window), or to the run's end where that comes first.\n"
         );
-        if study == "sphere" {
+        if matches!(study, "sphere" | "sphere_far_field") {
             let _ = writeln!(w, "| R/a | p_m real [MPa] | p_m artificial [MPa] | real/artificial | Cole [MPa] | real vs Cole | artificial vs Cole | Penney–Dasgupta [MPa] | real/PD | θ real [µs] | I real [kPa·s] | E real [kJ/m²] |\n|---|---|---|---|---|---|---|---|---|---|---|---|");
             for (x, y) in gr.iter().zip(&ga) {
                 let ratio = x["peak_pressure_pa"].as_f64().zip(y["peak_pressure_pa"].as_f64()).map(|(p, q)| p / q);
@@ -393,13 +409,18 @@ pub fn write(
             }
             let _ = writeln!(w, "\nCole's similitude (W in kg, R in m) is used only inside its validity range, about 3.4 MPa < p_m < 138 MPa.");
             if !quick {
-                let _ = writeln!(
-                w,
-                "Resolution (`python3 scripts/convergence_underwater.py sphere`, not rerun here): halving every spacing \
-                 changes these peaks by less than 2.2 % at R/a = 2.5 and 10, but by 8–10 % at R/a = 25 and 50, where \
-                 the water shells grow to 1 cm; beyond R/a ≈ 12 the deviation from Cole is mostly discretisation \
-                 error (docs/validation.md §5)."
-            );
+                let resolution = if study == "sphere" {
+                    "Resolution (`python3 scripts/convergence_underwater.py sphere`, not rerun here): halving every spacing \
+                     changes these peaks by less than 2.2 % at R/a = 2.5 and 10, but by 8–10 % at R/a = 25 and 50, where \
+                     the water shells grow to 1 cm; beyond R/a ≈ 12 the deviation from Cole is mostly discretisation \
+                     error (docs/validation.md §5)."
+                } else {
+                    // The converged case's own study: its numbers are in the case's README.
+                    "Resolution (`python3 scripts/convergence_underwater.py far_field --factors 1,0.5,0.25 --models real`, \
+                     not rerun here): the case's README (`cases/underwater/tnt_sphere_137kg_far_field/README.md`) has \
+                     its table."
+                };
+                let _ = writeln!(w, "{resolution}");
             }
         } else {
             let _ = writeln!(w, "| R/a | p_m real [MPa] | p_m artificial [MPa] | real/artificial | arrival real [µs] | arrival artificial [µs] | θ real [µs] | I real [kPa·s] | E real [kJ/m²] | window cut by the run's end |\n|---|---|---|---|---|---|---|---|---|---|");
@@ -505,9 +526,11 @@ pub fn write(
         "ratio_real_over_artificial": {
             "slab_in_water": ratios(done, "slab_in_water"),
             "sphere": ratios(done, "sphere"),
+            "sphere_far_field": ratios(done, "sphere_far_field"),
             "agreement_within_5_percent_beyond_r_over_a": {
                 "slab_in_water": agreement_distance(&ratios(done, "slab_in_water"), 0.05),
                 "sphere": agreement_distance(&ratios(done, "sphere"), 0.05),
+                "sphere_far_field": agreement_distance(&ratios(done, "sphere_far_field"), 0.05),
             },
         },
     });
