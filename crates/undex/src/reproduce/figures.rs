@@ -235,6 +235,22 @@ pub fn draw(dir: &Path, done: &[Done]) -> Result<Vec<Drawn>, String> {
                     .color(categorical_color(1)),
             )
             .with_series(Series::line("Penney-Dasgupta (as in the seed)", pd).dotted().color(categorical_color(2)));
+        // The same sphere with a converged far field (Riemann solver in the water,
+        // h = 2 Δr), where the study has it: thicker lines of their own colours.
+        if let (Some(fr), Some(fa)) =
+            (find(done, "sphere_far_field", "real"), find(done, "sphere_far_field", "artificial"))
+        {
+            panel = panel
+                .with_series(
+                    Series::line("real, converged far field", scaled(peaks(fr))).color(categorical_color(4)).width(3),
+                )
+                .with_series(
+                    Series::line("artificial, converged far field", scaled(peaks(fa)))
+                        .dashed()
+                        .color(categorical_color(5))
+                        .width(3),
+                );
+        }
         if let Some((r0, r1)) = cole_valid_range(w) {
             let cole: Vec<(f64, f64)> = ras
                 .iter()
@@ -249,28 +265,32 @@ pub fn draw(dir: &Path, done: &[Done]) -> Result<Vec<Drawn>, String> {
         }
         let fig6 =
             Figure::new(format!("Fig. 6: peak pressure in the water, {w} kg TNT sphere"), 1100, 800).with_panel(panel);
-        save("fig6_sphere_peak_pressure", "Fig. 6: peak pressure against distance from the charge centre (a = charge radius), both models, Penney-Dasgupta and Cole's similitude curve over its validity range.", fig6)?;
+        save("fig6_sphere_peak_pressure", "Fig. 6: peak pressure against distance from the charge centre (a = charge radius), both models, Penney-Dasgupta and Cole's similitude curve over its validity range; thicker lines, the sphere with a converged far field (Riemann solver in the water, h = 2 Δr) where the study runs it.", fig6)?;
     }
-    // Beyond the paper: the ratio real / artificial.
-    let (qs, qp) = (ratios(done, "slab_in_water"), ratios(done, "sphere"));
-    if !qs.is_empty() || !qp.is_empty() {
-        let max_ra = qs.iter().chain(qp.iter()).map(|x| x.0).fold(1.0, f64::max);
-        let fig = Figure::new("Peak pressure ratio, real / artificial detonation model", 1100, 700).with_panel(
-            Panel::new("R/a [-]", "p_m(real) / p_m(artificial) [-]")
-                .x_log()
-                .legend(true)
-                .with_series(Series::line("slab (a = charge length)", qs.clone()).color(categorical_color(0)))
-                .with_series(Series::line("slab gauges", qs).markers().color(categorical_color(0)))
-                .with_series(Series::line("sphere (a = charge radius)", qp.clone()).color(categorical_color(1)))
-                .with_series(Series::line("sphere gauges", qp).markers().color(categorical_color(1)))
-                .with_series(hline("±5 %", 1.05, 1.0, max_ra).dotted().color(crate::plot::Rgb(90, 90, 90)))
-                .with_series(
-                    Series::new(vec![(1.0, 0.95), (max_ra, 0.95)]).dotted().color(crate::plot::Rgb(90, 90, 90)),
-                ),
-        );
+    // Beyond the paper: the ratio real / artificial, one line and its gauges per job.
+    let pairs = [
+        ("slab (a = charge length)", "slab gauges", ratios(done, "slab_in_water")),
+        ("sphere (a = charge radius)", "sphere gauges", ratios(done, "sphere")),
+        ("sphere, converged far field", "converged far-field gauges", ratios(done, "sphere_far_field")),
+    ];
+    if pairs.iter().any(|p| !p.2.is_empty()) {
+        let max_ra = pairs.iter().flat_map(|p| p.2.iter()).map(|x| x.0).fold(1.0, f64::max);
+        let mut panel = Panel::new("R/a [-]", "p_m(real) / p_m(artificial) [-]").x_log().legend(true);
+        for (k, (line, gauges, q)) in pairs.into_iter().enumerate() {
+            if q.is_empty() {
+                continue;
+            }
+            panel = panel
+                .with_series(Series::line(line, q.clone()).color(categorical_color(k)))
+                .with_series(Series::line(gauges, q).markers().color(categorical_color(k)));
+        }
+        let panel = panel
+            .with_series(hline("±5 %", 1.05, 1.0, max_ra).dotted().color(crate::plot::Rgb(90, 90, 90)))
+            .with_series(Series::new(vec![(1.0, 0.95), (max_ra, 0.95)]).dotted().color(crate::plot::Rgb(90, 90, 90)));
+        let fig = Figure::new("Peak pressure ratio, real / artificial detonation model", 1100, 700).with_panel(panel);
         save(
             "fig_ratio_real_artificial",
-            "Beyond the paper: ratio of the peak pressures of the two models, both geometries; dotted: ±5 %.",
+            "Beyond the paper: ratio of the peak pressures of the two models, both geometries and the sphere with a converged far field; dotted: ±5 %.",
             fig,
         )?;
     }
