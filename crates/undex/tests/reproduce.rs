@@ -53,17 +53,41 @@ fn reproduce_quick_writes_the_report() {
         report.lines().find(|l| l.starts_with("| sphere/real | spherical |")).expect("methods row of sphere/real");
     assert!(sphere.contains("density-weighted") && sphere.contains("| 0.5 |"), "{sphere}");
     assert!(report.contains("`tnt_liu2003`: JWL: A = 371.2 GPa"));
+    // The sphere with a converged far field: its methods row, its gauge table, its key
+    // number, its series in Fig. 6 and its claim rows, each with a verdict.
+    let far = report
+        .lines()
+        .find(|l| l.starts_with("| sphere_far_field/real | spherical |"))
+        .expect("methods row, far field");
+    assert!(far.contains("| Riemann solver on pairs with water_liu2003; viscosity elsewhere |"), "{far}");
+    assert!(report.contains(
+        "### Gauges: 137 kg TNT sphere in water, converged far field (Riemann solver in the water, h = 2 Δr;"
+    ));
+    assert!(report.contains("| sphere_far_field: models agree within 5 % beyond R/a |"));
+    let fig6 = std::fs::read_to_string(out.join("figures/fig6_sphere_peak_pressure.svg")).unwrap();
+    assert!(fig6.contains("real, converged far field") && fig6.contains("artificial, converged far field"));
+    let rows: Vec<&str> =
+        report.lines().filter(|l| l.contains("(converged far field: Riemann solver in the water, h = 2 Δr)")).collect();
+    let claims_rows: Vec<&&str> = rows.iter().filter(|l| l.starts_with("| 1")).collect();
+    assert_eq!(claims_rows.len(), 5, "{rows:#?}");
+    for r in claims_rows {
+        assert!(r.ends_with("| **holds** |") || r.ends_with("| **does not hold** |"), "{r}");
+    }
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let claims = s["claims"].as_array().unwrap();
-    assert!(claims.len() >= 11, "{} claims", claims.len());
+    assert_eq!(claims.len(), 17, "the study's claims");
     for c in claims {
         let v = c["verdict"].as_str().unwrap();
         assert!(["holds", "does not hold"].contains(&v), "every claim is decided from a measurement: {c}");
         assert!(!c["measured"].as_str().unwrap().is_empty());
         assert_eq!(c["reason"].is_string(), v != "holds", "a reason exactly where the claim does not hold: {c}");
     }
-    assert_eq!(s["runs"].as_array().unwrap().len(), 7, "three cases × two models, and the slab at h = 2 Δx");
+    assert_eq!(
+        s["runs"].as_array().unwrap().len(),
+        9,
+        "three cases × two models, the slab at h = 2 Δx, and the far-field sphere × two models"
+    );
     for f in s["figures"].as_array().unwrap() {
         assert!(f["svg_path"].as_str().unwrap().ends_with(".svg"), "{f}");
     }
@@ -100,7 +124,7 @@ fn reproduce_continue_redoes_only_what_is_not_done() {
     // Into a missing directory, --continue runs the whole study.
     let o = reproduce(&["--continue"]);
     assert_ok(&o, "reproduce --quick --continue (new)");
-    assert_eq!(String::from_utf8_lossy(&o.stderr).matches("run again: not run yet").count(), 7);
+    assert_eq!(String::from_utf8_lossy(&o.stderr).matches("run again: not run yet").count(), 9);
     let kept_summary = std::fs::read(out.join("sphere_real/summary.json")).unwrap();
     let kept_time = std::fs::metadata(out.join("sphere_real/summary.json")).unwrap().modified().unwrap();
     let slab_numbers = summary(&out.join("slab_detonation_artificial"))["key_numbers"].clone();
@@ -133,7 +157,7 @@ fn reproduce_continue_redoes_only_what_is_not_done() {
         "{stderr}"
     );
     assert!(stderr.contains("slab_detonation/artificial: resumed from t = "), "{stderr}");
-    assert_eq!(stderr.matches("kept (completed, the same case)").count(), 4, "{stderr}");
+    assert_eq!(stderr.matches("kept (completed, the same case)").count(), 6, "{stderr}");
     // The kept run is untouched; the resumed one ends as the uninterrupted run did.
     assert_eq!(std::fs::read(out.join("sphere_real/summary.json")).unwrap(), kept_summary);
     assert_eq!(std::fs::metadata(out.join("sphere_real/summary.json")).unwrap().modified().unwrap(), kept_time);
@@ -141,7 +165,7 @@ fn reproduce_continue_redoes_only_what_is_not_done() {
     assert!(!slab.join("checkpoint").exists(), "a completed run keeps no checkpoint");
     assert!(out.join("report.md").is_file());
     let s = summary(&out);
-    assert_eq!(s["runs"].as_array().unwrap().len(), 7);
+    assert_eq!(s["runs"].as_array().unwrap().len(), 9);
     for r in s["runs"].as_array().unwrap() {
         assert_eq!(r["status"], "completed", "{}", r["run"]);
     }
