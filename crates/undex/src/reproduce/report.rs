@@ -264,7 +264,12 @@ pub fn write(
         w,
         "*Comparative study of the real and artificial detonation models in underwater explosion simulations*, Electronic Modeling 25(2), 2003 — \
          the 1D TNT slab detonation, the slab in water and the 137 kg TNT sphere, each with the real (programmed burn) and the artificial \
-         (constant volume) detonation model.\n"
+         (constant volume) detonation model{}.\n",
+        if find(done, "sphere_far_field", "real").is_some() {
+            "; and, beyond the paper, the sphere once more with a far field that converges (the Riemann solver in the water, h = 2 Δr)"
+        } else {
+            ""
+        }
     );
     let _ = writeln!(
         w,
