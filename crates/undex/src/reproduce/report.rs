@@ -387,7 +387,7 @@ pub fn write(
         let _ = writeln!(w, "\n### Gauges: {title}\n");
         let _ = writeln!(
             w,
-            "p_m: peak pressure (the largest over every step); arrival: when p first reaches p_m/2; θ: from the peak \
+            "Gauges fixed in space (not following the material). p_m: peak pressure (the largest over every step); arrival: when p first reaches p_m/2; θ: from the peak \
              until p falls to p_m/e; I = ∫p dt and E = ∫p² dt/(ρ_w c_w), the impulse and energy flux density, from the \
              arrival to the peak + 6.7 θ (Cole's window), or to the run's end where that comes first.\n"
         );
@@ -421,9 +421,11 @@ pub fn write(
                      error (docs/validation.md §5)."
                 } else {
                     // The converged case's own study: its numbers are in the case's README.
-                    "Resolution (`python3 scripts/convergence_underwater.py far_field --factors 1,0.5,0.25 --models real`, \
-                     not rerun here): the case's README (`cases/underwater/tnt_sphere_137kg_far_field/README.md`) has \
-                     its table."
+                    "Resolution (`python3 scripts/convergence_underwater.py far_field --factors 4,2,1,0.5`, not rerun \
+                     here): halving every spacing changes these peaks by about 1 % from R/a = 5 to 50 (real +0.85 to \
+                     +1.35 %, artificial +1.2 to +1.6 %), and extrapolated to zero spacing the real model's agree with \
+                     the in-project finite-difference hydrocode within 1.2 %; the real model's near field (R/a <= 2.5) \
+                     still changes by 2.4–9.9 % (the case's README, docs/validation.md §5.2)."
                 };
                 let _ = writeln!(w, "{resolution}");
             }
