@@ -577,6 +577,18 @@ fn free_gas_conserves_mass_momentum_and_energy() {
     assert!(de.abs() < 1e-5, "relative energy change {de}");
 }
 
+/// Σ m (v·Dv/Dt + Du/Dt), the rate of change of total energy from the last evaluation,
+/// and its scale Σ m (|v·Dv/Dt| + |Du/Dt|).
+fn work_plus_heat(s: &Simulation<1, Spherical, SortedSweep>) -> (f64, f64) {
+    let (mut sum, mut scale) = (0.0, 0.0);
+    for ((f, r), m) in s.current().iter().zip(s.rates()).zip(&s.state.mass) {
+        let (work, heat) = (m * f.velocity[0] * r.acceleration[0], m * r.specific_energy);
+        sum += work + heat;
+        scale += work.abs() + heat.abs();
+    }
+    (sum, scale)
+}
+
 /// Reference: the spherical equations give back as heat exactly the work of their
 /// forces (geometry::spherical (S6)), so d/dt Σ m (u + v²/2) = Σ m (v·Dv/Dt + Du/Dt) = 0
 /// in the semi-discrete equations. Measure: that sum on a rough state — shells of
@@ -619,12 +631,7 @@ fn spherical_heating_equals_the_work_of_the_forces() {
             let scheme = SchemeConfig { formulation, conduction, riemann, ..SchemeConfig::default() };
             let mut s = gas_sphere(scheme, &particles);
             s.evaluate().unwrap();
-            let (mut sum, mut scale) = (0.0, 0.0);
-            for ((f, r), m) in s.current().iter().zip(s.rates()).zip(&s.state.mass) {
-                let (work, heat) = (m * f.velocity[0] * r.acceleration[0], m * r.specific_energy);
-                sum += work + heat;
-                scale += work.abs() + heat.abs();
-            }
+            let (sum, scale) = work_plus_heat(&s);
             assert!(scale > 0.0);
             assert!(
                 sum.abs() < 1e-12 * scale,
@@ -655,12 +662,7 @@ fn spherical_heating_equals_the_work_of_the_forces() {
             true,
         );
         s.evaluate().unwrap();
-        let (mut sum, mut scale) = (0.0, 0.0);
-        for ((f, r), m) in s.current().iter().zip(s.rates()).zip(&s.state.mass) {
-            let (work, heat) = (m * f.velocity[0] * r.acceleration[0], m * r.specific_energy);
-            sum += work + heat;
-            scale += work.abs() + heat.abs();
-        }
+        let (sum, scale) = work_plus_heat(&s);
         assert!(sum.abs() < 1e-12 * scale, "{formulation:?}, solver on one material: {sum:e} of {scale:e}");
     }
 }
