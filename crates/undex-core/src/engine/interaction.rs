@@ -77,6 +77,64 @@ fn is_active<const D: usize>(v: &[f64; D], p: f64) -> bool {
     p != 0.0 || v.iter().any(|&c| c != 0.0)
 }
 
+/// The ghosts of `InteractionSet::rebuild` (see there) into `ghosts`, in their order in
+/// the set: (source particle, bit mask of planes, mirrored x[0]). Returns how many come
+/// before the real particles. `reach_per_h` is the reach per smoothing length.
+fn select_ghosts<const D: usize>(
+    positions: &[[f64; D]],
+    fields: &[FullStep<D>],
+    boundaries: &[Boundary<D>],
+    reach_per_h: f64,
+    reach_scratch: &mut Vec<(f64, u16)>,
+    ghosts: &mut Vec<(u32, u16, f64)>,
+) -> usize {
+    ghosts.clear();
+    let n = positions.len();
+    assert!(boundaries.len() <= MAX_BOUNDARIES, "at most {MAX_BOUNDARIES} symmetry planes");
+    reach_scratch.clear();
+    for boundary in boundaries.iter() {
+        let Boundary::Symmetry(plane) = boundary;
+        let mut reach = f64::NEG_INFINITY;
+        for i in 0..n {
+            reach = reach.max(reach_per_h * fields[i].smoothing_length - plane.signed_distance(&positions[i]));
+        }
+        let mut orthogonal = 0u16;
+        for (bj, other) in boundaries.iter().enumerate() {
+            let Boundary::Symmetry(q) = other;
+            if crate::vector::dot(&plane.normal, &q.normal) == 0.0 {
+                orthogonal |= 1 << bj;
+            }
+        }
+        reach_scratch.push((reach, orthogonal));
+    }
+    for i in 0..n {
+        let mut near = 0u16;
+        for (bi, boundary) in boundaries.iter().enumerate() {
+            let Boundary::Symmetry(plane) = boundary;
+            if plane.signed_distance(&positions[i]) - reach_per_h * fields[i].smoothing_length < reach_scratch[bi].0 {
+                near |= 1 << bi;
+            }
+        }
+        // every non-empty subset of the planes it is near whose planes are mutually
+        // orthogonal (one plane: the plain mirror image)
+        let mut subset = near;
+        while subset != 0 {
+            let orthogonal = (0..boundaries.len())
+                .filter(|bi| subset & (1 << bi) != 0)
+                .all(|bi| subset & !(1u16 << bi) & !reach_scratch[bi].1 == 0);
+            if orthogonal {
+                let x = mirrored(boundaries, subset, positions[i], |p, x| p.mirror_position(&x));
+                ghosts.push((i as u32, subset, x[0]));
+            }
+            subset = (subset - 1) & near;
+        }
+    }
+    // Deterministic order of ghosts along x (ties by source and boundary).
+    ghosts.sort_unstable_by(|a, b| a.2.total_cmp(&b.2).then(a.0.cmp(&b.0)).then(a.1.cmp(&b.1)));
+    let x_min_real = positions.iter().map(|p| p[0]).fold(f64::INFINITY, f64::min);
+    ghosts.partition_point(|g| g.2 < x_min_real)
+}
+
 #[derive(Clone, Debug, Default)]
 pub struct InteractionSet<const D: usize> {
     /// Positions \[m\].
@@ -101,6 +159,8 @@ pub struct InteractionSet<const D: usize> {
     /// (source particle, set of boundaries as a bit mask, mirrored position[0]) of each
     /// ghost; scratch.
     ghosts: Vec<(u32, u16, f64)>,
+    /// The ghosts a rebuild would make now (`ghosts_unchanged`); scratch.
+    fresh_ghosts: Vec<(u32, u16, f64)>,
     /// Per boundary: how far beyond it a real particle reaches, and the boundaries
     /// orthogonal to it (bit mask); scratch.
     reach: Vec<(f64, u16)>,
@@ -143,52 +203,9 @@ impl<const D: usize> InteractionSet<D> {
         self.data.clear();
         self.source.clear();
         self.active.clear();
-        self.ghosts.clear();
         let n = positions.len();
-        let reach_per_h = half_support * growth;
-        assert!(boundaries.len() <= MAX_BOUNDARIES, "at most {MAX_BOUNDARIES} symmetry planes");
-        self.reach.clear();
-        for boundary in boundaries.iter() {
-            let Boundary::Symmetry(plane) = boundary;
-            let mut reach = f64::NEG_INFINITY;
-            for i in 0..n {
-                reach = reach.max(reach_per_h * fields[i].smoothing_length - plane.signed_distance(&positions[i]));
-            }
-            let mut orthogonal = 0u16;
-            for (bj, other) in boundaries.iter().enumerate() {
-                let Boundary::Symmetry(q) = other;
-                if crate::vector::dot(&plane.normal, &q.normal) == 0.0 {
-                    orthogonal |= 1 << bj;
-                }
-            }
-            self.reach.push((reach, orthogonal));
-        }
-        for i in 0..n {
-            let mut near = 0u16;
-            for (bi, boundary) in boundaries.iter().enumerate() {
-                let Boundary::Symmetry(plane) = boundary;
-                if plane.signed_distance(&positions[i]) - reach_per_h * fields[i].smoothing_length < self.reach[bi].0 {
-                    near |= 1 << bi;
-                }
-            }
-            // every non-empty subset of the planes it is near whose planes are mutually
-            // orthogonal (one plane: the plain mirror image)
-            let mut subset = near;
-            while subset != 0 {
-                let orthogonal = (0..boundaries.len())
-                    .filter(|bi| subset & (1 << bi) != 0)
-                    .all(|bi| subset & !(1u16 << bi) & !self.reach[bi].1 == 0);
-                if orthogonal {
-                    let x = mirrored(boundaries, subset, positions[i], |p, x| p.mirror_position(&x));
-                    self.ghosts.push((i as u32, subset, x[0]));
-                }
-                subset = (subset - 1) & near;
-            }
-        }
-        // Deterministic order of ghosts along x (ties by source and boundary).
-        self.ghosts.sort_unstable_by(|a, b| a.2.total_cmp(&b.2).then(a.0.cmp(&b.0)).then(a.1.cmp(&b.1)));
-        let x_min_real = positions.iter().map(|p| p[0]).fold(f64::INFINITY, f64::min);
-        let split = self.ghosts.partition_point(|g| g.2 < x_min_real);
+        let split =
+            select_ghosts(positions, fields, boundaries, half_support * growth, &mut self.reach, &mut self.ghosts);
         let ghosts = std::mem::take(&mut self.ghosts);
         for &(i, bi, _) in &ghosts[..split] {
             self.push_ghost(i as usize, bi as usize, positions, fields, masses, boundaries);
@@ -211,6 +228,23 @@ impl<const D: usize> InteractionSet<D> {
             self.push_ghost(i as usize, bi as usize, positions, fields, masses, boundaries);
         }
         self.ghosts = ghosts;
+    }
+
+    /// Whether a `rebuild` with these arguments would make the same ghosts, in the same
+    /// order and on the same sides of the real particles, as the last one (growth 1).
+    /// Then a `refresh` gives exactly the set a rebuild would.
+    pub fn ghosts_unchanged(
+        &mut self,
+        positions: &[[f64; D]],
+        fields: &[FullStep<D>],
+        boundaries: &[Boundary<D>],
+        half_support: f64,
+    ) -> bool {
+        let split = select_ghosts(positions, fields, boundaries, half_support, &mut self.reach, &mut self.fresh_ghosts);
+        let same = |a: &(u32, u16, f64), b: &(u32, u16, f64)| a.0 == b.0 && a.1 == b.1;
+        split == self.first_real
+            && self.fresh_ghosts.len() == self.ghosts.len()
+            && self.fresh_ghosts.iter().zip(&self.ghosts).all(|(a, b)| same(a, b))
     }
 
     /// The same entries as the last `rebuild` (same ghosts, same order), with the
@@ -289,7 +323,7 @@ impl<const D: usize> InteractionSet<D> {
             + self.data.capacity() * size_of::<PairData<D>>()
             + self.source.capacity() * size_of::<u32>()
             + self.active.capacity() * size_of::<bool>()
-            + self.ghosts.capacity() * size_of::<(u32, u16, f64)>()
+            + (self.ghosts.capacity() + self.fresh_ghosts.capacity()) * size_of::<(u32, u16, f64)>()
             + self.reach.capacity() * size_of::<(f64, u16)>()
     }
 

@@ -7,9 +7,10 @@
 //!    b. smoothing length h = η (coordinate volume)^(1/D) from the predicted density;
 //!    c. burn fraction (detonation model), EOS → p = F·p_EOS(ρ, u), c;
 //!    d. health checks (finite, positive, inside the domain);
-//!    e. interaction set = real particles + symmetry ghosts; neighbour search (2D/3D:
-//!    the lists are kept while their Verlet skin holds, else the particles are
-//!    reordered along the Morton curve and all is rebuilt);
+//!    e. interaction set = real particles + symmetry ghosts; neighbour search: the
+//!    lists are kept while their Verlet skin holds (the set refreshed in place), else
+//!    all is rebuilt (2D/3D: with the particles reordered along the Morton curve; 1D:
+//!    in their order along x);
 //!    f. pair loop: Dρ, Dv, Du and each particle's CFL limit; Δt_n = min.
 //! 2. `advance(Δt_n)`: kick q_{n+1/2} = q_{n−1/2} + ((Δt_{n−1} + Δt_n)/2) Dq_n, drift
 //!    x_{n+1} = x_n + Δt_n v_{n+1/2}. With Δt_{−1} = 0 the first kick is the half kick
@@ -71,6 +72,12 @@ pub(crate) fn chunk(n: usize) -> usize {
         (n / (4 * threads)).max(2048)
     }
 }
+
+/// The Verlet skin of 1D runs as a fraction of each particle's reach. A kept list
+/// changes no sum (its extra candidates fail the pair's distance test, and the others
+/// stay in the order of their indices, which is the order along x), so this sets the
+/// speed alone.
+pub const SKIN_FRACTION_1D: f64 = 0.5;
 
 /// The Verlet skin of 2D/3D runs as a fraction of each particle's reach
 /// (`neighbours::Skin`): lists 1.2³ = 1.7× longer in 3D, rebuilt when a particle has
@@ -219,9 +226,8 @@ pub struct Simulation<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> {
     curve_keys: Vec<u64>,
     set: InteractionSet<D>,
     lists: NeighbourLists,
-    /// 2D/3D: the lists are kept while exact (`neighbours::Skin`); 1D (`None`): rebuilt
-    /// at every evaluation.
-    skin: Option<Skin<D>>,
+    /// The lists are kept while exact (`neighbours::Skin`).
+    skin: Skin<D>,
     /// Number of times the neighbour lists were built.
     list_builds: u64,
     /// Mass each particle carries in the pair sums (`Geometry::pair_mass`).
@@ -332,7 +338,7 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
             curve_keys: Vec::with_capacity(if D > 1 { n } else { 0 }),
             set: InteractionSet::default(),
             lists: NeighbourLists::default(),
-            skin: (D > 1).then(|| Skin::new(SKIN_FRACTION)),
+            skin: Skin::new(if D == 1 { SKIN_FRACTION_1D } else { SKIN_FRACTION }),
             list_builds: 0,
             pair_mass: vec![0.0; n],
             stable_dt: f64::INFINITY,
@@ -480,11 +486,11 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
             + self.set.memory_bytes()
             + self.search.memory_bytes()
             + self.lists.memory_bytes()
-            + self.skin.as_ref().map_or(0, Skin::memory_bytes)
+            + self.skin.memory_bytes()
     }
 
-    /// Number of times the neighbour lists have been built (in 2D/3D they are kept
-    /// between evaluations while the skin holds).
+    /// Number of times the neighbour lists have been built (they are kept between
+    /// evaluations while the skin holds).
     pub fn neighbour_list_builds(&self) -> u64 {
         self.list_builds
     }
@@ -611,35 +617,42 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
             self.state.sort_along_x_with(perm, done);
             permute(&mut self.previous_fields, perm, done);
             permute(&mut self.previous_positions, perm, done);
+            // The lists hold the neighbours of the old order.
+            self.skin.invalidate();
         }
         self.evaluated = false;
         self.times.integrate += t0.elapsed().as_secs_f64();
     }
 
-    /// The interaction set and the neighbour lists. 1D: built anew at every evaluation.
-    /// 2D/3D: kept (the set refreshed with the new positions and fields) while the skin
-    /// holds; otherwise the particles are put in Morton order and all is rebuilt for
-    /// the grown smoothing lengths.
+    /// The interaction set and the neighbour lists: kept (the set refreshed with the
+    /// new positions and fields) while the skin holds; otherwise all is rebuilt for the
+    /// grown smoothing lengths, in 2D/3D after putting the particles in Morton order.
+    ///
+    /// 1D: the particles keep their order along x, so a kept list holds the neighbours
+    /// of a new one in the same order (and extra candidates, which fail the pair's
+    /// distance test): every sum is the same whichever lists serve it, and the bits
+    /// never depend on when the lists were built. The set, which the gauges also read,
+    /// is kept only while it is exactly what a rebuild would give: its ghosts are
+    /// chosen for the current reaches (not grown) and must not have changed.
     fn find_neighbours(&mut self, half: bool, clock: &mut Instant) {
         let support_factor = self.geometry.support_radius(1.0);
         let half_support = 0.5 * support_factor;
-        if let Some(skin) = &self.skin {
-            let current = &self.current;
-            let h = |i: usize| current[i].smoothing_length;
-            if skin.holds(&self.state.position, h, self.set.first_real, half_support) {
-                self.set.refresh(&self.state.position, &self.current, &self.pair_mass, &self.boundaries);
-                lap(&mut self.times.boundaries, clock);
-                return;
-            }
+        let current = &self.current;
+        let h = |i: usize| current[i].smoothing_length;
+        if self.skin.holds(&self.state.position, h, self.set.first_real, half_support)
+            && (D > 1 || self.set.ghosts_unchanged(&self.state.position, current, &self.boundaries, half_support))
+        {
+            self.set.refresh(&self.state.position, &self.current, &self.pair_mass, &self.boundaries);
+            lap(&mut self.times.boundaries, clock);
+            return;
+        }
+        if D > 1 {
             self.reorder_along_curve();
         }
-        let growth = self.skin.as_ref().map_or(1.0, Skin::growth);
+        let growth = if D == 1 { 1.0 } else { self.skin.growth() };
         self.set.rebuild(&self.state.position, &self.current, &self.pair_mass, &self.boundaries, half_support, growth);
         lap(&mut self.times.boundaries, clock);
-        let h = match &mut self.skin {
-            Some(skin) => skin.record(&self.state.position, &self.set.h, self.set.first_real),
-            None => &self.set.h[..],
-        };
+        let h = self.skin.record(&self.state.position, &self.set.h, self.set.first_real);
         self.search.update(&self.set.x, h, support_factor);
         self.lists.build(&self.search, &self.set.x, h, self.set.first_real, self.current.len(), half);
         self.list_builds += 1;
@@ -649,11 +662,15 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
     /// 2D/3D: what the neighbour lists in use were built from, the anchor of the skin:
     /// the real particles' positions \[m\] and smoothing lengths \[m\] at the last
     /// rebuild, in the current particle order (which is the order the rebuild put them
-    /// in). `None` in 1D, which rebuilds at every evaluation, and before the first
-    /// build. A checkpoint keeps it, so that the restored run builds the same lists
-    /// (`restore_neighbour_anchor`) and sums in the same order as the run that wrote it.
+    /// in). `None` in 1D, whose sums do not depend on when the lists were built
+    /// (`find_neighbours`), and before the first build. A checkpoint keeps it, so that
+    /// the restored run builds the same lists (`restore_neighbour_anchor`) and sums in
+    /// the same order as the run that wrote it.
     pub fn neighbour_anchor(&self) -> Option<(&[[f64; D]], &[f64])> {
-        self.skin.as_ref().and_then(Skin::anchor)
+        if D == 1 {
+            return None;
+        }
+        self.skin.anchor()
     }
 
     /// Build the interaction set, the search and the neighbour lists from `anchor`
@@ -664,8 +681,10 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
     /// first evaluation, and only in 2D/3D. Allocates (outside any step).
     pub fn restore_neighbour_anchor(&mut self, positions: &[[f64; D]], h: &[f64]) -> Result<(), String> {
         let n = self.state.len();
-        if self.skin.is_none() {
-            return Err(format!("a {D}D run builds its neighbour lists at every step and has no anchor"));
+        if D == 1 {
+            return Err(format!(
+                "a {D}D run has no neighbour-list anchor: its sums do not depend on when its lists were built"
+            ));
         }
         if self.list_builds > 0 || self.previous_clock.is_some() {
             return Err("the neighbour lists can only be restored before the first evaluation".to_string());
@@ -689,7 +708,7 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
         // the next evaluation (or by a rebuild, if the skin fails there).
         let fields: Vec<FullStep<D>> =
             h.iter().map(|&h| FullStep { smoothing_length: h, density: 1.0, ..FullStep::default() }).collect();
-        let skin = self.skin.as_mut().expect("2D/3D");
+        let skin = &mut self.skin;
         self.set.rebuild(positions, &fields, &self.pair_mass, &self.boundaries, half_support, skin.growth());
         let grown = skin.record(positions, &self.set.h, self.set.first_real);
         self.search.update(&self.set.x, grown, support_factor);

@@ -627,6 +627,54 @@ mod tests {
         }
     }
 
+    /// Contract: in 1D the kept neighbour lists of the skin change no bit. Reference:
+    /// the same run with a skin of zero, which builds its lists at every evaluation.
+    /// Measure: positions, rates and interpolated pressures after every step of a rough
+    /// planar and a rough spherical state with a mirror at 0 (ghosts). Tolerance: none
+    /// (bits); the kept run must really have kept its lists.
+    #[test]
+    fn kept_lists_give_the_same_bits_as_lists_built_at_every_step_in_1d() {
+        fn run<G: Geometry<1>>(geometry: G, shell: bool, fraction: Option<f64>) -> (Vec<u64>, u64) {
+            let n = 300;
+            let mirror = vec![Boundary::Symmetry(SymmetryPlane::new([0.0], [1.0]))];
+            let mut sim = Simulation::new(
+                geometry,
+                SortedSweep::default(),
+                SchemeConfig::default(),
+                vec![gas()],
+                None,
+                mirror,
+                None,
+                rough_state(n, shell),
+                true,
+            );
+            if let Some(f) = fraction {
+                sim.skin = crate::neighbours::Skin::new(f);
+            }
+            let mut bits = Vec::new();
+            for _ in 0..40 {
+                let dt = sim.evaluate().unwrap();
+                bits.extend(sim.rates.iter().flat_map(|r| [r.density, r.acceleration[0], r.specific_energy]));
+                bits.extend(
+                    (0..50).filter_map(|k| sim.interpolate(&[k as f64 / 50.0], crate::engine::Field::Pressure)),
+                );
+                sim.advance(dt, None);
+                bits.extend(sim.state.position.iter().map(|x| x[0]));
+            }
+            (bits.into_iter().map(f64::to_bits).collect(), sim.list_builds)
+        }
+        for shell in [false, true] {
+            let (kept, kept_builds) =
+                if shell { run(Spherical, true, None) } else { run(Planar::new(CubicSpline), false, None) };
+            let (fresh, fresh_builds) =
+                if shell { run(Spherical, true, Some(0.0)) } else { run(Planar::new(CubicSpline), false, Some(0.0)) };
+            assert_eq!(fresh_builds, 40, "shells {shell}: a skin of zero builds at every evaluation");
+            assert!(kept_builds < fresh_builds, "shells {shell}: the lists were kept ({kept_builds} builds)");
+            let first = kept.iter().zip(&fresh).position(|(a, b)| a != b);
+            assert!(kept == fresh, "shells {shell}: the kept lists changed the bits at {first:?} of {}", kept.len());
+        }
+    }
+
     #[test]
     fn pairwise_and_gather_loops_give_the_same_rates() {
         let conduction = Some(PriceConductivity { alpha_u: 1.0 });

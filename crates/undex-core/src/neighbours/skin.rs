@@ -13,6 +13,9 @@
 //! moves with its source, so the same test covers the ghosts, and a ghost set chosen
 //! with the grown reaches stays complete. Point queries on the search built at x^b stay
 //! exact too: a covering particle is within κh' of the point's build-time cell.
+//! (1D: the engine chooses the ghosts for the current reaches and keeps the lists
+//! only while that choice is unchanged; the sorted sweep's early stops, built for the
+//! grown reaches at x^b, stay conservative for pairs and points alike.)
 
 use rayon::prelude::*;
 
