@@ -617,6 +617,8 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
             self.state.sort_along_x_with(perm, done);
             permute(&mut self.previous_fields, perm, done);
             permute(&mut self.previous_positions, perm, done);
+            // The pair masses of the last evaluation, which `predict` may keep.
+            permute(&mut self.pair_mass, perm, done);
             // The lists hold the neighbours of the old order.
             self.skin.invalidate();
         }
@@ -753,8 +755,11 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
         let (half, previous_rates, position, mass, material, lighting_time, initial_h) =
             (&*half, &*previous_rates, &*position, &*mass, &*material, &*lighting_time, &*initial_smoothing_length);
         let (materials, detonation, geometry) = (&self.materials, &self.detonation, &self.geometry);
-        // The previous evaluation's fields, for particles whose EOS inputs are unchanged.
+        // The previous evaluation's fields and positions, for particles whose inputs
+        // are unchanged (at rest: most of the water ahead of a shock).
         let previous = self.previous_clock.map(|_| &self.previous_fields[..]);
+        let previous_x = self.previous_clock.map(|_| &self.previous_positions[..]);
+        let same_bits = |a: &[f64; D], b: &[f64; D]| a.iter().zip(b).all(|(p, q)| p.to_bits() == q.to_bits());
         self.current
             .par_iter_mut()
             .zip(burn_fraction.par_iter_mut())
@@ -762,7 +767,12 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
             .enumerate()
             .with_min_len(chunk(n))
             .for_each(|(i, ((out, burn), pm))| {
-                *pm = geometry.pair_mass(&position[i], mass[i]);
+                // Pair mass and h are pure functions of (x, m) and (x, m, ρ): kept when
+                // those are the previous evaluation's (continuity: the predicted ρ).
+                let unmoved = previous_x.is_some_and(|px| same_bits(&px[i], &position[i]));
+                if !unmoved {
+                    *pm = geometry.pair_mass(&position[i], mass[i]);
+                }
                 let hs = &half[i];
                 let r = &previous_rates[i];
                 let density = hs.density + half_dt * r.density;
@@ -771,14 +781,22 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
                 for (v, a) in velocity.iter_mut().zip(&r.acceleration) {
                     *v += half_dt * a;
                 }
-                let h = match law {
-                    SmoothingLengthLaw::Constant => initial_h[i],
-                    SmoothingLengthLaw::Density => smoothing_length(geometry, eta, &position[i], mass[i], density),
-                    SmoothingLengthLaw::DensityNotBelowInitial => {
-                        smoothing_length(geometry, eta, &position[i], mass[i], density).max(initial_h[i])
+                let kept_h = match previous {
+                    Some(p) if with_eos && unmoved && p[i].density.to_bits() == density.to_bits() => {
+                        Some(p[i].smoothing_length)
                     }
-                }
-                .min(max_h_factor * initial_h[i]);
+                    _ => None,
+                };
+                let h = kept_h.unwrap_or_else(|| {
+                    match law {
+                        SmoothingLengthLaw::Constant => initial_h[i],
+                        SmoothingLengthLaw::Density => smoothing_length(geometry, eta, &position[i], mass[i], density),
+                        SmoothingLengthLaw::DensityNotBelowInitial => {
+                            smoothing_length(geometry, eta, &position[i], mass[i], density).max(initial_h[i])
+                        }
+                    }
+                    .min(max_h_factor * initial_h[i])
+                });
                 *out = FullStep {
                     density,
                     velocity,

@@ -262,13 +262,15 @@ fn finish<const D: usize, G: Geometry<D>>(
 ) -> RateTotals {
     let (h_a, da) = (set.h[a], &set.data[a]);
     let speed_max = out.time_step;
-    if G::HAS_SOURCE_TERMS {
-        // Exactly zero for a particle at rest, as the skipped pair terms.
+    // At rest the source is ±0 and so is the divergence: skipped, as adding ±0 to a
+    // sum that started at +0 changes no bit (such a sum is never −0).
+    if G::HAS_SOURCE_TERMS && da.v.iter().any(|&v| v != 0.0) {
         out.density += geometry.density_source(&set.x[a], &da.v, da.rho);
     }
     let visc = scheme.viscosity;
-    let div_v = -out.density / da.rho;
-    let denom = h_a * div_v.abs() + da.c + 1.2 * (visc.alpha * da.c + speed_max);
+    // h |∇·v| with ∇·v = −(Dρ/Dt)/ρ (ρ and h positive and finite: +0 when Dρ/Dt = 0).
+    let compression = if out.density == 0.0 { 0.0 } else { h_a * (-out.density / da.rho).abs() };
+    let denom = compression + da.c + 1.2 * (visc.alpha * da.c + speed_max);
     out.time_step = if denom > 0.0 { scheme.cfl * h_a / denom } else { f64::INFINITY };
     let finite =
         out.density.is_finite() && out.specific_energy.is_finite() && crate::vector::is_finite(&out.acceleration);
