@@ -279,10 +279,21 @@ impl<const D: usize> InteractionSet<D> {
             .with_min_len(crate::engine::chunk(n))
             .for_each(|(i, (((x, h), d), active))| {
                 let f = &fields[i];
-                *x = positions[i];
                 *h = f.smoothing_length;
-                *d = PairData::new(x, f.velocity, f, masses[i]);
-                *active = is_active(&f.velocity, f.pressure);
+                // The entry is a pure function of these: kept when their bits are those
+                // it was made from (a particle at rest), which saves its two divisions.
+                let same = |a: f64, b: f64| a.to_bits() == b.to_bits();
+                let unchanged = (0..D).all(|k| same(x[k], positions[i][k]) && same(d.v[k], f.velocity[k]))
+                    && same(d.rho, f.density)
+                    && same(d.p, f.pressure)
+                    && same(d.c, f.sound_speed)
+                    && same(d.u, f.specific_energy)
+                    && same(d.m, masses[i]);
+                if !unchanged {
+                    *x = positions[i];
+                    *d = PairData::new(x, f.velocity, f, masses[i]);
+                    *active = is_active(&f.velocity, f.pressure);
+                }
             });
     }
 
