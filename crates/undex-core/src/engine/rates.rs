@@ -262,13 +262,15 @@ fn finish<const D: usize, G: Geometry<D>>(
 ) -> RateTotals {
     let (h_a, da) = (set.h[a], &set.data[a]);
     let speed_max = out.time_step;
-    if G::HAS_SOURCE_TERMS {
-        // Exactly zero for a particle at rest, as the skipped pair terms.
+    // At rest the source is ±0 and so is the divergence: skipped, as adding ±0 to a
+    // sum that started at +0 changes no bit (such a sum is never −0).
+    if G::HAS_SOURCE_TERMS && da.v.iter().any(|&v| v != 0.0) {
         out.density += geometry.density_source(&set.x[a], &da.v, da.rho);
     }
     let visc = scheme.viscosity;
-    let div_v = -out.density / da.rho;
-    let denom = h_a * div_v.abs() + da.c + 1.2 * (visc.alpha * da.c + speed_max);
+    // h |∇·v| with ∇·v = −(Dρ/Dt)/ρ (ρ and h positive and finite: +0 when Dρ/Dt = 0).
+    let compression = if out.density == 0.0 { 0.0 } else { h_a * (-out.density / da.rho).abs() };
+    let denom = compression + da.c + 1.2 * (visc.alpha * da.c + speed_max);
     out.time_step = if denom > 0.0 { scheme.cfl * h_a / denom } else { f64::INFINITY };
     let finite =
         out.density.is_finite() && out.specific_energy.is_finite() && crate::vector::is_finite(&out.acceleration);
@@ -661,6 +663,54 @@ mod tests {
         for half in [true, false] {
             check(Planar::new(CubicSpline), false, half);
             check(Spherical, true, half);
+        }
+    }
+
+    /// Contract: in 1D the kept neighbour lists of the skin change no bit. Reference:
+    /// the same run with a skin of zero, which builds its lists at every evaluation.
+    /// Measure: positions, rates and interpolated pressures after every step of a rough
+    /// planar and a rough spherical state with a mirror at 0 (ghosts). Tolerance: none
+    /// (bits); the kept run must really have kept its lists.
+    #[test]
+    fn kept_lists_give_the_same_bits_as_lists_built_at_every_step_in_1d() {
+        fn run<G: Geometry<1>>(geometry: G, shell: bool, fraction: Option<f64>) -> (Vec<u64>, u64) {
+            let n = 300;
+            let mirror = vec![Boundary::Symmetry(SymmetryPlane::new([0.0], [1.0]))];
+            let mut sim = Simulation::new(
+                geometry,
+                SortedSweep::default(),
+                SchemeConfig::default(),
+                vec![gas()],
+                None,
+                mirror,
+                None,
+                rough_state(n, shell),
+                true,
+            );
+            if let Some(f) = fraction {
+                sim.skin = crate::neighbours::Skin::new(f);
+            }
+            let mut bits = Vec::new();
+            for _ in 0..40 {
+                let dt = sim.evaluate().unwrap();
+                bits.extend(sim.rates.iter().flat_map(|r| [r.density, r.acceleration[0], r.specific_energy]));
+                bits.extend(
+                    (0..50).filter_map(|k| sim.interpolate(&[k as f64 / 50.0], crate::engine::Field::Pressure)),
+                );
+                sim.advance(dt, None);
+                bits.extend(sim.state.position.iter().map(|x| x[0]));
+            }
+            (bits.into_iter().map(f64::to_bits).collect(), sim.list_builds)
+        }
+        for shell in [false, true] {
+            let (kept, kept_builds) =
+                if shell { run(Spherical, true, None) } else { run(Planar::new(CubicSpline), false, None) };
+            let (fresh, fresh_builds) =
+                if shell { run(Spherical, true, Some(0.0)) } else { run(Planar::new(CubicSpline), false, Some(0.0)) };
+            assert_eq!(fresh_builds, 40, "shells {shell}: a skin of zero builds at every evaluation");
+            assert!(kept_builds < fresh_builds, "shells {shell}: the lists were kept ({kept_builds} builds)");
+            let first = kept.iter().zip(&fresh).position(|(a, b)| a != b);
+            assert!(kept == fresh, "shells {shell}: the kept lists changed the bits at {first:?} of {}", kept.len());
         }
     }
 
