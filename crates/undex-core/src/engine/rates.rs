@@ -544,6 +544,17 @@ mod tests {
         Material { name: "gas".into(), eos: Eos::IdealGas(IdealGas::new(1.4).unwrap()), explosive: None }
     }
 
+    /// A 1D run on `state` with a mirror at x = 0 (the centre of a sphere), sorted sweep.
+    fn mirrored<G: Geometry<1>>(
+        geometry: G,
+        scheme: SchemeConfig,
+        materials: Vec<Material>,
+        state: ParticleState<1>,
+    ) -> Simulation<1, G, SortedSweep> {
+        let mirror = vec![Boundary::Symmetry(SymmetryPlane::new([0.0], [1.0]))];
+        Simulation::new(geometry, SortedSweep::default(), scheme, materials, None, mirror, None, state, true)
+    }
+
     /// The pairwise loop (each pair once, on half lists) against the gather loop (each
     /// particle over all its neighbours, on full lists) for the same interaction set.
     /// Reference: the gather loop, which is the equations term by term. Measure: largest
@@ -551,18 +562,7 @@ mod tests {
     /// 1e-12 (the two differ only in the order of the additions).
     fn check_loops_agree<G: Geometry<1>>(geometry: G, scheme: SchemeConfig, shell: bool, what: &str) {
         let n = 300;
-        let mirror = vec![Boundary::Symmetry(SymmetryPlane::new([0.0], [1.0]))];
-        let mut sim = Simulation::new(
-            geometry,
-            SortedSweep::default(),
-            scheme,
-            vec![gas()],
-            None,
-            mirror,
-            None,
-            rough_state(n, shell),
-            true,
-        );
+        let mut sim = mirrored(geometry, scheme, vec![gas()], rough_state(n, shell));
         assert!(pairwise(n), "the engine must take the pairwise loop for this test");
         sim.evaluate().unwrap();
         let pairwise_rates = sim.rates.clone();
@@ -609,9 +609,7 @@ mod tests {
                 *m = 1;
             }
             let materials = vec![gas(), Material { name: "outer".into(), ..gas() }];
-            let mirror = vec![Boundary::Symmetry(SymmetryPlane::new([0.0], [1.0]))];
-            let mut sim =
-                Simulation::new(Spherical, SortedSweep::default(), scheme, materials, None, mirror, None, state, true);
+            let mut sim = mirrored(Spherical, scheme, materials, state);
             sim.evaluate().unwrap();
             sim.rates.iter().map(|r| [r.density, r.acceleration[0], r.specific_energy, r.time_step]).collect::<Vec<_>>()
         };
@@ -643,11 +641,7 @@ mod tests {
         }
         fn check<G: Geometry<1>>(geometry: G, shell: bool, half: bool) {
             let n = 300;
-            let mirror = vec![Boundary::Symmetry(SymmetryPlane::new([0.0], [1.0]))];
-            let state = rough_state(n, shell);
-            let scheme = SchemeConfig::default();
-            let mut sim =
-                Simulation::new(geometry, SortedSweep::default(), scheme, vec![gas()], None, mirror, None, state, true);
+            let mut sim = mirrored(geometry, SchemeConfig::default(), vec![gas()], rough_state(n, shell));
             sim.evaluate().unwrap();
             let mut lists = NeighbourLists::default();
             lists.build(&sim.search, &sim.set.x, &sim.set.h, sim.set.first_real, n, half);
@@ -675,18 +669,7 @@ mod tests {
     fn kept_lists_give_the_same_bits_as_lists_built_at_every_step_in_1d() {
         fn run<G: Geometry<1>>(geometry: G, shell: bool, fraction: Option<f64>) -> (Vec<u64>, u64) {
             let n = 300;
-            let mirror = vec![Boundary::Symmetry(SymmetryPlane::new([0.0], [1.0]))];
-            let mut sim = Simulation::new(
-                geometry,
-                SortedSweep::default(),
-                SchemeConfig::default(),
-                vec![gas()],
-                None,
-                mirror,
-                None,
-                rough_state(n, shell),
-                true,
-            );
+            let mut sim = mirrored(geometry, SchemeConfig::default(), vec![gas()], rough_state(n, shell));
             if let Some(f) = fraction {
                 sim.skin = crate::neighbours::Skin::new(f);
             }
