@@ -353,21 +353,34 @@ pub fn parse(path: &Path, text: String, quick: bool, builtin: bool) -> Result<St
         };
         job_cases.push((case_path, case_text));
     }
+    // The runs of job k's case under the name `study`, one per model, with `set` and
+    // `quick_set` after the job's own overrides (a variant's; none for the job itself).
+    let runs_of = |k: usize,
+                   study: &str,
+                   models: &[String],
+                   (set, quick_set): (&[String], &[String]),
+                   variant_of: Option<(String, String)>,
+                   field: &str| {
+        models
+            .iter()
+            .map(|m| {
+                let (overrides, quick_overrides) = run_overrides(&file.job[k], m, set, quick_set, quick);
+                Job {
+                    study: study.to_string(),
+                    model: m.clone(),
+                    case_path: job_cases[k].0.clone(),
+                    case_text: job_cases[k].1.clone(),
+                    overrides,
+                    variant_of: variant_of.clone(),
+                    field: field.to_string(),
+                    quick_overrides,
+                }
+            })
+            .collect::<Vec<_>>()
+    };
     let mut jobs = Vec::new();
     for (k, j) in file.job.iter().enumerate() {
-        for m in &j.models {
-            let (overrides, quick_overrides) = run_overrides(j, m, &[], &[], quick);
-            jobs.push(Job {
-                study: j.name.clone(),
-                model: m.clone(),
-                case_path: job_cases[k].0.clone(),
-                case_text: job_cases[k].1.clone(),
-                overrides,
-                variant_of: None,
-                field: format!("job[{k}]"),
-                quick_overrides,
-            });
-        }
+        jobs.extend(runs_of(k, &j.name, &j.models, (&[], &[]), None, &format!("job[{k}]")));
     }
     for (k, v) in file.variant.iter().enumerate() {
         let field = format!("variant[{k}]");
@@ -383,20 +396,8 @@ pub fn parse(path: &Path, text: String, quick: bool, builtin: bool) -> Result<St
                 ),
             ));
         };
-        let j = &file.job[b];
-        for m in &v.models {
-            let (overrides, quick_overrides) = run_overrides(j, m, &v.set, &v.quick, quick);
-            jobs.push(Job {
-                study: v.name.clone(),
-                model: m.clone(),
-                case_path: job_cases[b].0.clone(),
-                case_text: job_cases[b].1.clone(),
-                overrides,
-                variant_of: Some((v.of.clone(), v.label.clone())),
-                field: field.clone(),
-                quick_overrides,
-            });
-        }
+        let variant_of = Some((v.of.clone(), v.label.clone()));
+        jobs.extend(runs_of(b, &v.name, &v.models, (&v.set, &v.quick), variant_of, &field));
     }
     let mut claims = Vec::new();
     for (k, c) in file.claim.into_iter().enumerate() {
