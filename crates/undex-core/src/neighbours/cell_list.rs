@@ -9,9 +9,12 @@
 //! (cells in lexicographic order, then particle index) depends on the positions alone.
 //! The cells along the first axis are consecutive, so each row of 5 cells of a block is
 //! one contiguous run of the binned particles, whose positions and smoothing lengths
-//! are copied in that order to be read without indirection. Exact for any h; efficient
-//! while h varies little across the set. If the bounding box would need more than 8
-//! cells per particle the cell edge grows, which keeps memory bounded for sparse sets.
+//! are copied in that order to be read without indirection. Exact for any h. A row's
+//! reach uses the largest h of the cells within `span` of it along the first axis
+//! (`row_h_max`), not the set's: where h grows at a free surface, the particles away
+//! from it test as many candidates as in a set of uniform h. If the bounding box would
+//! need more than 8 cells per particle the cell edge grows, which keeps memory bounded
+//! for sparse sets.
 
 use super::{within_pair_reach, NeighbourSearch};
 
@@ -34,8 +37,11 @@ pub struct CellList<const D: usize> {
     sorted_h: Vec<f64>,
     cell_of: Vec<u32>,
     fill: Vec<u32>,
-    /// The largest smoothing length of the last update \[m\].
-    h_max: f64,
+    /// For each cell, the largest smoothing length in the cells within `span` of it
+    /// along the first axis (0 where all are empty) \[m\].
+    row_h_max: Vec<f64>,
+    /// Scratch: one line of cells along the first axis.
+    line: Vec<f64>,
     /// Absolute slack of the block's distance tests \[m\] (`for_each_in_block`).
     slack: f64,
 }
@@ -54,7 +60,8 @@ impl<const D: usize> Default for CellList<D> {
             sorted_h: Vec::new(),
             cell_of: Vec::new(),
             fill: Vec::new(),
-            h_max: 0.0,
+            row_h_max: Vec::new(),
+            line: Vec::new(),
             slack: 0.0,
         }
     }
@@ -84,21 +91,18 @@ impl<const D: usize> CellList<D> {
 
     /// Visit (as positions in `sorted`) every particle in a cell of the block within
     /// `span` cells of p's cell along each axis that can hold a point closer to `p` than
-    /// `radius`, in increasing cell index. A row (a run of cells along the first axis)
-    /// farther than `radius` from p across the other axes is skipped, and each row is
-    /// clipped along the first axis to the cells within reach: in 3D this leaves about
-    /// half of the 5³ cells. Only candidates that would fail the distance test are
-    /// dropped, so what passes, and in which order, is unchanged.
+    /// `radius(h)`, h the largest smoothing length near the row of cells (`row_h_max`),
+    /// in increasing cell index. A row (a run of cells along the first axis) farther
+    /// than that from p across the other axes is skipped, and each row is clipped along
+    /// the first axis to the cells within reach: in 3D this leaves about half of the 5³
+    /// cells. Only candidates that would fail the distance test are dropped, so what
+    /// passes, and in which order, is unchanged.
     #[inline(always)]
-    fn for_each_in_block<F: FnMut(usize)>(&self, p: &[f64; D], radius: f64, mut f: F) {
+    fn for_each_in_block<F: FnMut(usize)>(&self, p: &[f64; D], radius: impl Fn(f64) -> f64, mut f: F) {
         let centre = self.coords(p);
         let (span, width) = (self.span, 2 * self.span + 1);
         let rows = (width as usize).pow(D as u32 - 1);
         let e = self.cell_size;
-        // Slack for round-off between a particle's binning and the cell bounds below,
-        // so that a candidate on a cell face is never dropped.
-        let radius = radius + self.slack;
-        let r2 = radius * radius;
         // The block's extent along the first axis, clipped to the grid.
         let lo = (centre[0] - span).max(0);
         let hi = (centre[0] + span).min(self.dims[0] as isize - 1);
@@ -119,6 +123,16 @@ impl<const D: usize> CellList<D> {
                 let d = (face_lo - p[k]).max(p[k] - face_hi).max(0.0);
                 d2 += d * d;
             }
+            // The row's cell nearest p's along the first axis: its `row_h_max` bounds h
+            // over every cell of the row within the block.
+            c[0] = centre[0].clamp(lo, hi);
+            let Some(near) = self.linear(&c) else {
+                continue;
+            };
+            // Slack for round-off between a particle's binning and the cell bounds below,
+            // so that a candidate on a cell face is never dropped.
+            let reach = radius(self.row_h_max[near]) + self.slack;
+            let r2 = reach * reach;
             if d2 >= r2 {
                 continue;
             }
@@ -129,13 +143,31 @@ impl<const D: usize> CellList<D> {
             if first_cell > last_cell {
                 continue;
             }
-            c[0] = first_cell;
-            let Some(first) = self.linear(&c) else {
-                continue;
-            };
+            // Cells along the first axis are consecutive.
+            let first = (near as isize + first_cell - c[0]) as usize;
             let last = first + (last_cell - first_cell) as usize;
             for t in self.cell_start[first] as usize..self.cell_start[last + 1] as usize {
                 f(t);
+            }
+        }
+    }
+
+    /// `row_h_max` from the particles' cells: the largest h of each cell, then its
+    /// maximum over the `span` cells to each side along the first axis.
+    fn fill_row_h_max(&mut self, h: &[f64]) {
+        let cells = self.cell_start.len() - 1;
+        self.row_h_max.clear();
+        self.row_h_max.resize(cells, 0.0);
+        for (&c, &h) in self.cell_of.iter().zip(h) {
+            let m = &mut self.row_h_max[c as usize];
+            *m = m.max(h);
+        }
+        let (len, span) = (self.dims[0], self.span as usize);
+        for line in self.row_h_max.chunks_mut(len) {
+            self.line.clear();
+            self.line.extend_from_slice(line);
+            for (i, m) in line.iter_mut().enumerate() {
+                *m = self.line[i.saturating_sub(span)..(i + span + 1).min(len)].iter().cloned().fold(0.0, f64::max);
             }
         }
     }
@@ -146,7 +178,7 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
         (self.cell_start.capacity() + self.sorted.capacity() + self.cell_of.capacity() + self.fill.capacity())
             * size_of::<u32>()
             + self.sorted_x.capacity() * size_of::<[f64; D]>()
-            + self.sorted_h.capacity() * size_of::<f64>()
+            + (self.sorted_h.capacity() + self.row_h_max.capacity() + self.line.capacity()) * size_of::<f64>()
     }
 
     fn update(&mut self, x: &[[f64; D]], h: &[f64], support_factor: f64) {
@@ -175,7 +207,6 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
         }
         self.origin = lo;
         self.cell_size = size;
-        self.h_max = h_max;
         // Round-off in a coordinate is a few ulps of the grid's extent; 1e-9 of it is
         // far above that and far below a cell.
         let extent = (0..D).map(|k| lo[k].abs() + self.dims[k] as f64 * size).fold(0.0, f64::max);
@@ -207,11 +238,12 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
         self.sorted_x.extend(self.sorted.iter().map(|&j| x[j as usize]));
         self.sorted_h.clear();
         self.sorted_h.extend(self.sorted.iter().map(|&j| h[j as usize]));
+        self.fill_row_h_max(h);
     }
 
     fn for_each_neighbour<F: FnMut(usize)>(&self, x: &[[f64; D]], h: &[f64], i: usize, mut f: F) {
         let (hs, xi, hi) = (self.half_support, &x[i], h[i]);
-        self.for_each_in_block(xi, hs * (hi + self.h_max), |t| {
+        self.for_each_in_block(xi, |h_near| hs * (hi + h_near), |t| {
             let j = self.sorted[t] as usize;
             if within_pair_reach(xi, &self.sorted_x[t], hs * (hi + self.sorted_h[t])) && j != i {
                 f(j);
@@ -226,7 +258,7 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
         let (hs, xi, hi) = (self.half_support, &x[i], h[i]);
         let before = before.unwrap_or(usize::MAX);
         let mut k = 0;
-        self.for_each_in_block(xi, hs * (hi + self.h_max), |t| {
+        self.for_each_in_block(xi, |h_near| hs * (hi + h_near), |t| {
             let j = self.sorted[t];
             let within = within_pair_reach(xi, &self.sorted_x[t], hs * (hi + self.sorted_h[t]));
             let wanted = if before == usize::MAX { j as usize != i } else { j as usize > i || (j as usize) < before };
@@ -240,7 +272,7 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
 
     fn for_each_covering<F: FnMut(usize)>(&self, x: &[[f64; D]], h: &[f64], p: &[f64; D], mut f: F) {
         let two_hs = 2.0 * self.half_support;
-        self.for_each_in_block(p, two_hs * self.h_max, |t| {
+        self.for_each_in_block(p, |h_near| two_hs * h_near, |t| {
             let j = self.sorted[t] as usize;
             if within_pair_reach(p, &x[j], two_hs * h[j]) {
                 f(j);
