@@ -2,26 +2,38 @@
 //! and then read by every pair loop of the step (summation density, rates) as plain
 //! slices, so the pair physics is a simple loop the compiler can optimise.
 //!
-//! Storage is a fixed stride per particle (the largest neighbour count), which lets the
-//! lists be filled in parallel without sharing and reused without allocation.
+//! Storage: the particles are cut into chunks of `CHUNK` consecutive ones, each with
+//! its own buffer holding their lists one after another. The chunks are filled in
+//! parallel without sharing, and the buffers are reused without allocation once they
+//! have grown. A list takes the room it needs: a fixed stride per particle (the
+//! largest count, with headroom) took 1.7 times the room of the lists themselves on the
+//! 3D benchmark lattice, where the particles at its free surface have the most
+//! neighbours.
 
 use super::NeighbourSearch;
 use rayon::prelude::*;
 
+/// Particles per chunk (a power of two, so finding a particle's chunk is a shift).
+const CHUNK: usize = 1024;
+
 #[derive(Clone, Debug, Default)]
 pub struct NeighbourLists {
-    /// Slots per particle.
-    stride: usize,
+    /// Room a particle's search is given before it is known how many neighbours it
+    /// has: the largest count of the last build, with headroom.
+    room: usize,
+    /// Mean count of the last build, rounded up: the size a chunk's buffer starts at.
+    mean: usize,
     /// Number of neighbours of each particle.
     counts: Vec<u32>,
-    /// Neighbour indices, `stride` slots per particle.
-    slots: Vec<u32>,
+    /// Where each particle's neighbours start in its chunk's buffer.
+    starts: Vec<u32>,
+    /// The neighbour indices of each chunk of particles, list after list.
+    chunks: Vec<Vec<u32>>,
     /// Index of the first particle the lists are for, within the searched set.
     offset: usize,
     /// The largest real entry (below `offset + n`) in the lists of particles 0..=i, a
     /// running maximum (`first_reaching`). 1D only: the pairwise loop that needs it
-    /// runs only in 1D, and in 3D the extra pass over the lists cost a few per cent of
-    /// the build.
+    /// runs only in 1D.
     reach: Vec<u32>,
 }
 
@@ -42,59 +54,69 @@ impl NeighbourLists {
         self.offset = offset;
         self.counts.clear();
         self.counts.resize(n, 0);
-        loop {
-            let stride = self.stride;
-            // Slots past a particle's count are never read, so they are not cleared
-            // (zeroing them every step cost as much as a fifth of the search).
-            self.slots.resize(n * stride, 0);
-            // Fill up to `stride`; count all, so an overflow is detected and retried.
-            let overflow = if stride == 0 {
-                self.counts.par_iter_mut().enumerate().with_min_len(crate::engine::chunk(n)).for_each(|(i, c)| {
-                    *c = search.collect_neighbours(x, h, offset + i, half.then_some(offset), &mut []) as u32;
-                });
-                true
-            } else {
-                let end = offset + n;
-                let track_reach = D == 1;
-                self.reach.resize(if track_reach { n } else { 0 }, 0);
-                let fill = |i: usize, c: &mut u32, slots: &mut [u32]| {
-                    let k = search.collect_neighbours(x, h, offset + i, half.then_some(offset), slots);
-                    *c = k as u32;
-                    k
-                };
-                let counts = self.counts.par_iter_mut().zip(self.slots.par_chunks_mut(stride));
-                if track_reach {
-                    counts
-                        .zip(self.reach.par_iter_mut())
-                        .enumerate()
-                        .with_min_len(crate::engine::chunk(n))
-                        .map(|(i, ((c, slots), reach))| {
-                            let k = fill(i, c, slots);
-                            let real = slots[..k.min(stride)].iter().map(|&j| j as usize).filter(|&j| j < end);
-                            *reach = real.fold(offset + i, usize::max) as u32;
-                            k > stride
-                        })
-                        .reduce(|| false, |a, b| a || b)
-                } else {
-                    counts
-                        .enumerate()
-                        .with_min_len(crate::engine::chunk(n))
-                        .map(|(i, (c, slots))| fill(i, c, slots) > stride)
-                        .reduce(|| false, |a, b| a || b)
-                }
-            };
-            if !overflow {
-                break;
-            }
-            let max = self.counts.iter().copied().max().unwrap_or(0) as usize;
-            // Headroom so that slowly growing neighbour counts do not re-allocate often.
-            self.stride = (max + max / 2 + 4).max(self.stride + 1);
+        self.starts.clear();
+        self.starts.resize(n, 0);
+        let chunks = n.div_ceil(CHUNK);
+        if self.chunks.len() < chunks {
+            self.chunks.resize_with(chunks, Vec::new);
         }
-        // Each particle's largest real entry, filled above, into the running maximum.
-        let mut running = 0u32;
-        for r in &mut self.reach {
-            running = running.max(*r);
-            *r = running;
+        let (room, mean) = (self.room, self.mean);
+        let before = half.then_some(offset);
+        let tasks = (crate::engine::chunk(n) / CHUNK).max(1);
+        let largest = self
+            .counts
+            .par_chunks_mut(CHUNK)
+            .zip(self.starts.par_chunks_mut(CHUNK))
+            .zip(self.chunks.par_iter_mut())
+            .enumerate()
+            .with_min_len(tasks)
+            .map(|(c, ((counts, starts), buffer))| {
+                // Slots past a list's end are never read, so the buffer is not cleared,
+                // and it grows only when the lists need more than it holds.
+                let grow = |buffer: &mut Vec<u32>, to: usize| {
+                    if buffer.len() < to {
+                        buffer.reserve_exact((to - buffer.len()).max(buffer.len() / 8));
+                        buffer.resize(buffer.capacity(), 0);
+                    }
+                };
+                grow(buffer, counts.len() * (mean + mean / 8) + room);
+                let (mut used, mut largest) = (0, 0);
+                for (k, (count, start)) in counts.iter_mut().zip(starts.iter_mut()).enumerate() {
+                    let i = offset + c * CHUNK + k;
+                    grow(buffer, used + room);
+                    let mut m = search.collect_neighbours(x, h, i, before, &mut buffer[used..used + room]);
+                    if m > room {
+                        // More than the room: again, with room for all.
+                        grow(buffer, used + m);
+                        m = search.collect_neighbours(x, h, i, before, &mut buffer[used..used + m]);
+                    }
+                    (*start, *count) = (used as u32, m as u32);
+                    used += m;
+                    largest = largest.max(m);
+                }
+                largest
+            })
+            .max()
+            .unwrap_or(0);
+        // Headroom so that slowly growing neighbour counts rarely need a second search.
+        self.room = largest + largest / 2 + 4;
+        self.mean = (self.total() as usize).div_ceil(n.max(1));
+        if D == 1 {
+            // Each particle's largest real entry, then the running maximum.
+            let mut reach = std::mem::take(&mut self.reach);
+            reach.clear();
+            reach.resize(n, 0);
+            let end = offset + n;
+            reach.par_iter_mut().enumerate().with_min_len(crate::engine::chunk(n)).for_each(|(i, r)| {
+                let real = self.of(offset + i).iter().map(|&j| j as usize).filter(|&j| j < end);
+                *r = real.fold(offset + i, usize::max) as u32;
+            });
+            let mut running = 0u32;
+            for r in &mut reach {
+                running = running.max(*r);
+                *r = running;
+            }
+            self.reach = reach;
         }
     }
 
@@ -111,13 +133,15 @@ impl NeighbourLists {
     #[inline(always)]
     pub fn of(&self, a: usize) -> &[u32] {
         let i = a - self.offset;
-        let s = i * self.stride;
-        &self.slots[s..s + self.counts[i] as usize]
+        let s = self.starts[i] as usize;
+        &self.chunks[i / CHUNK][s..s + self.counts[i] as usize]
     }
 
     /// Bytes held by the buffers.
     pub fn memory_bytes(&self) -> usize {
-        (self.counts.capacity() + self.slots.capacity() + self.reach.capacity()) * size_of::<u32>()
+        let lists: usize = self.chunks.iter().map(|c| c.capacity()).sum();
+        (self.counts.capacity() + self.starts.capacity() + self.reach.capacity() + lists) * size_of::<u32>()
+            + self.chunks.capacity() * size_of::<Vec<u32>>()
     }
 
     /// Total number of stored neighbours.
