@@ -44,7 +44,7 @@ use crate::engine::{chunk, pairwise, Formulation, SchemeConfig};
 use crate::geometry::{Geometry, PairGradients};
 use crate::neighbours::NeighbourLists;
 use crate::particles::Rates;
-use crate::vector::{dot, norm2, sub};
+use crate::vector::{dot, sub};
 use crate::viscosity::{RiemannSolver, Side};
 use rayon::prelude::*;
 
@@ -426,25 +426,25 @@ fn compute_in_blocks<const D: usize, G: Geometry<D>>(
             let (first, end) = (off + start, off + start + out.len());
             out.fill(empty());
             let mut pairs = 0u64;
-            let mut near = [0u32; NEAR];
             for a in first..end {
                 // a's sums in a local, so that they stay in registers (the writes to
                 // its partners could alias them); the order of the additions is the same.
                 let mut sums = out[a - first];
-                for candidates in lists.of(a).chunks(NEAR) {
-                    let k = pairs_to_evaluate(geometry, set, a, (first, end), candidates, &skip, &mut near);
-                    for &b in &near[..k] {
-                        let b = b as usize;
-                        let Some(s) = shared(geometry, scheme, set, a, b) else {
-                            continue;
-                        };
-                        add(&mut sums, &side(geometry, scheme, set, a, b, &s), s.step_speed);
+                for &b in lists.of(a) {
+                    let b = b as usize;
+                    let inside = b >= first && b < end;
+                    if (inside && b < a) || skip(a, b) {
+                        continue; // (visited from b)
+                    }
+                    let Some(s) = shared(geometry, scheme, set, a, b) else {
+                        continue;
+                    };
+                    add(&mut sums, &side(geometry, scheme, set, a, b, &s), s.step_speed);
+                    pairs += 1;
+                    if inside {
+                        let seen_from_b = SharedPair { g: swapped(&s.g), ..s };
+                        add(&mut out[b - first], &side(geometry, scheme, set, b, a, &seen_from_b), s.step_speed);
                         pairs += 1;
-                        if b >= first && b < end {
-                            let seen_from_b = SharedPair { g: swapped(&s.g), ..s };
-                            add(&mut out[b - first], &side(geometry, scheme, set, b, a, &seen_from_b), s.step_speed);
-                            pairs += 1;
-                        }
                     }
                 }
                 out[a - first] = sums;
@@ -456,40 +456,6 @@ fn compute_in_blocks<const D: usize, G: Geometry<D>>(
             totals
         })
         .reduce(|| none, RateTotals::merge)
-}
-
-/// Candidates a pair loop screens at a time (`pairs_to_evaluate`).
-const NEAR: usize = 64;
-
-/// Write into `near` the candidates b of particle a (set entry) that the block loop of
-/// `compute_in_blocks` evaluates, in their order, and return how many: within the
-/// kernel's support, not both at rest (`skip`), and not a partner of the block
-/// `(first, end)` before a (visited from b). The list holds the candidates of the
-/// Verlet skin, of which about 40 % lie outside the support in 3D: screening them here
-/// without a branch on each keeps those tests off the pair loop's path, where they were
-/// mispredicted. `shared` makes the same support test again, so nothing it accepts
-/// is dropped.
-#[inline(always)]
-fn pairs_to_evaluate<const D: usize, G: Geometry<D>>(
-    geometry: &G,
-    set: &InteractionSet<D>,
-    a: usize,
-    (first, end): (usize, usize),
-    candidates: &[u32],
-    skip: &impl Fn(usize, usize) -> bool,
-    near: &mut [u32; NEAR],
-) -> usize {
-    let (x_a, h_a) = (&set.x[a], set.h[a]);
-    let mut k = 0;
-    for &b in candidates {
-        let j = b as usize;
-        let support = geometry.support_radius(0.5 * (h_a + set.h[j]));
-        let within = norm2(&sub(x_a, &set.x[j])) < support * support;
-        let visited_from_b = j >= first && j < end && j < a;
-        near[k] = b;
-        k += (within & !visited_from_b & !skip(a, j)) as usize;
-    }
-    k
 }
 
 /// Threads: each particle sums over all its neighbours and writes only itself.
