@@ -16,7 +16,9 @@
 //!   memory a large 3D run needs (not part of `all`).
 //!
 //! Each run also reports the bytes per particle that the run's buffers hold
-//! (`Simulation::memory_bytes`, after the timed steps).
+//! (`Simulation::memory_bytes`, after the timed steps), and the command ends with the
+//! process's peak resident memory (Linux: `VmHWM`), which bounds what the largest of
+//! its runs needed.
 
 use crate::case::{build::build_case, load::parse_case_text, Case};
 use serde_json::{json, Value};
@@ -261,8 +263,21 @@ pub fn command(which: &str, steps: Option<u64>, threads: &[usize], json: bool) -
     }
     if !json {
         print_phase_table(&measured);
+        if let Some(bytes) = peak_resident_bytes() {
+            println!();
+            println!("peak resident memory of the process: {:.0} MB", bytes as f64 / 1e6);
+        }
     }
     crate::exit_code::EXIT_OK
+}
+
+/// The process's peak resident set size \[B\] (`VmHWM` of /proc/self/status); `None`
+/// where that is not available.
+fn peak_resident_bytes() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024)
 }
 
 /// Where the time of each run went: nanoseconds per particle-step in each phase of the
