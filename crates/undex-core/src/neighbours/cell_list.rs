@@ -243,12 +243,16 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
 
     fn for_each_neighbour<F: FnMut(usize)>(&self, x: &[[f64; D]], h: &[f64], i: usize, mut f: F) {
         let (hs, xi, hi) = (self.half_support, &x[i], h[i]);
-        self.for_each_in_block(xi, |h_near| hs * (hi + h_near), |t| {
-            let j = self.sorted[t] as usize;
-            if within_pair_reach(xi, &self.sorted_x[t], hs * (hi + self.sorted_h[t])) && j != i {
-                f(j);
-            }
-        });
+        self.for_each_in_block(
+            xi,
+            |h_near| hs * (hi + h_near),
+            |t| {
+                let j = self.sorted[t] as usize;
+                if within_pair_reach(xi, &self.sorted_x[t], hs * (hi + self.sorted_h[t])) && j != i {
+                    f(j);
+                }
+            },
+        );
     }
 
     /// Every candidate is written to the next slot, which advances only if it is a
@@ -258,25 +262,34 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
         let (hs, xi, hi) = (self.half_support, &x[i], h[i]);
         let before = before.unwrap_or(usize::MAX);
         let mut k = 0;
-        self.for_each_in_block(xi, |h_near| hs * (hi + h_near), |t| {
-            let j = self.sorted[t];
-            let within = within_pair_reach(xi, &self.sorted_x[t], hs * (hi + self.sorted_h[t]));
-            let wanted = if before == usize::MAX { j as usize != i } else { j as usize > i || (j as usize) < before };
-            if k < out.len() {
-                out[k] = j;
-            }
-            k += (within & wanted) as usize;
-        });
+        self.for_each_in_block(
+            xi,
+            |h_near| hs * (hi + h_near),
+            |t| {
+                let j = self.sorted[t];
+                let within = within_pair_reach(xi, &self.sorted_x[t], hs * (hi + self.sorted_h[t]));
+                let wanted =
+                    if before == usize::MAX { j as usize != i } else { j as usize > i || (j as usize) < before };
+                if k < out.len() {
+                    out[k] = j;
+                }
+                k += (within & wanted) as usize;
+            },
+        );
         k
     }
 
     fn for_each_covering<F: FnMut(usize)>(&self, x: &[[f64; D]], h: &[f64], p: &[f64; D], mut f: F) {
         let two_hs = 2.0 * self.half_support;
-        self.for_each_in_block(p, |h_near| two_hs * h_near, |t| {
-            let j = self.sorted[t] as usize;
-            if within_pair_reach(p, &x[j], two_hs * h[j]) {
-                f(j);
-            }
-        });
+        self.for_each_in_block(
+            p,
+            |h_near| two_hs * h_near,
+            |t| {
+                let j = self.sorted[t] as usize;
+                if within_pair_reach(p, &x[j], two_hs * h[j]) {
+                    f(j);
+                }
+            },
+        );
     }
 }
