@@ -12,14 +12,15 @@ use crate::case::{load_case, Case};
 use crate::checkpoint::RunRecord;
 use crate::exit_code::{EXIT_BAD_INPUT, EXIT_ERROR, EXIT_OK};
 use crate::output::dir::OutputDir;
-use serde_json::{json, Value};
+use crate::summary::{Figures, Status, Summary};
+use serde_json::json;
 use std::path::Path;
 
 /// A completed run as found in its directory: its case, its summary.json and the
 /// record the analysis and figures read.
 pub struct CompletedRun {
     pub case: Case,
-    pub summary: Value,
+    pub summary: Summary,
     pub record: RunRecord,
 }
 
@@ -29,37 +30,38 @@ pub fn completed_run(dir: &Path) -> Result<CompletedRun, String> {
     let bytes = std::fs::read(&summary_path).map_err(|e| {
         format!("{}: cannot read it ({e}); is {} an undex run directory?", summary_path.display(), dir.display())
     })?;
-    let summary: Value = serde_json::from_slice(&bytes)
-        .map_err(|e| format!("{}: not a summary written by undex: {e}", summary_path.display()))?;
-    match summary["status"].as_str() {
-        Some("completed") => {}
-        Some("interrupted") | Some("output_failed") => {
-            return Err(format!(
-                "{}: the run is not completed (status \"{}\"); finish it first with: undex resume {}",
-                summary_path.display(),
-                summary["status"].as_str().unwrap_or(""),
-                dir.display()
-            ))
-        }
-        Some(s) => {
-            return Err(format!(
-                "{}: the run is not completed (status \"{s}\"); there is nothing to analyse",
-                summary_path.display()
-            ))
-        }
-        None if summary["runs"].is_array() => {
+    let summary: Summary = match serde_json::from_slice(&bytes) {
+        Ok(s) => s,
+        Err(_) if is_study_summary(&bytes) => {
             return Err(format!(
                 "{}: the summary of a study (`undex reproduce`), not of a run; analyse one of its runs' directories",
                 summary_path.display()
             ))
         }
-        None => return Err(format!("{}: no \"status\"; not a summary written by undex", summary_path.display())),
+        Err(e) => return Err(format!("{}: not a summary written by undex: {e}", summary_path.display())),
+    };
+    match summary.status {
+        Status::Completed => {}
+        s @ (Status::Interrupted | Status::OutputFailed) => {
+            return Err(format!(
+                "{}: the run is not completed (status \"{}\"); finish it first with: undex resume {}",
+                summary_path.display(),
+                s.name(),
+                dir.display()
+            ))
+        }
+        Status::Failed => {
+            return Err(format!(
+                "{}: the run is not completed (status \"failed\"); there is nothing to analyse",
+                summary_path.display()
+            ))
+        }
     }
     let case_path = dir.join("case.toml");
     let case = load_case(&case_path, &[]).map_err(|e| e.to_string())?;
     // An edited case.toml would analyse the outputs of one case as those of another.
-    if let Some(hash) = summary["provenance"]["case_sha256"].as_str() {
-        if crate::provenance::sha256(&case.text) != hash {
+    if let Some(hash) = &summary.provenance.case_sha256 {
+        if &crate::provenance::sha256(&case.text) != hash {
             return Err(format!(
                 "{}: not the case that was run (its SHA-256 differs from {} provenance.case_sha256)",
                 case_path.display(),
@@ -74,34 +76,32 @@ pub fn completed_run(dir: &Path) -> Result<CompletedRun, String> {
 /// The run record of a completed run, rebuilt from its files: what the analysis and the
 /// figures use (gauge histories, profiles, snapshots) and the time-step range; the rest
 /// (initial totals, wall time) is the run's and stays in summary.json.
-fn record_from_outputs(case: &Case, dir: &Path, summary: &Value) -> Result<RunRecord, String> {
+fn record_from_outputs(case: &Case, dir: &Path, summary: &Summary) -> Result<RunRecord, String> {
     let summary_path = dir.join("summary.json");
-    let listed = |v: &Value, field: &str| -> Result<Vec<(f64, String)>, String> {
-        let list = v.as_array().ok_or_else(|| format!("{}: \"{field}\" is not a list", summary_path.display()))?;
+    let listed = |list: &[crate::summary::Output], field: &str| -> Result<Vec<(f64, String)>, String> {
         list.iter()
-            .map(|e| match (e["time_s"].as_f64(), e["path"].as_str()) {
-                (Some(t), Some(p)) if dir.join(p).is_file() => Ok((t, p.to_string())),
-                (Some(_), Some(p)) => Err(format!(
+            .map(|e| match dir.join(&e.path).is_file() {
+                true => Ok((e.time_s, e.path.clone())),
+                false => Err(format!(
                     "{}: missing (listed in {} \"{field}\")",
-                    dir.join(p).display(),
+                    dir.join(&e.path).display(),
                     summary_path.display()
                 )),
-                _ => Err(format!("{}: an entry of \"{field}\" lacks time_s or path: {e}", summary_path.display())),
             })
             .collect()
     };
-    let profiles = listed(&summary["profiles"], "profiles")?;
-    let snapshots = listed(&summary["snapshots"]["files"], "snapshots.files")?;
+    let profiles = listed(&summary.profiles, "profiles")?;
+    let snapshots = listed(&summary.snapshots.files, "snapshots.files")?;
     let names: Vec<&str> = case.gauges.iter().map(|g| g.name.as_str()).collect();
     let (gauge_time, gauge_pressure) = read_gauges(&dir.join("gauges.csv"), &names)?;
-    let dt = &summary["time_step_s"];
+    let dt = &summary.time_step_s;
     Ok(RunRecord {
         gauge_time,
         gauge_pressure,
         next_output: profiles.len().max(snapshots.len()),
         profiles,
         snapshots,
-        dt_range: (dt["min"].as_f64().unwrap_or(f64::NAN), dt["max"].as_f64().unwrap_or(f64::NAN)),
+        dt_range: (dt.min.unwrap_or(f64::NAN), dt.max.unwrap_or(f64::NAN)),
         ..Default::default()
     })
 }
@@ -164,39 +164,32 @@ pub fn command(dir: &Path, draw_figures: bool) -> i32 {
         }
     };
     let mut problems = Vec::new();
-    let before = summary.get("key_numbers").cloned();
-    let obj = summary.as_object_mut().expect("summary.json is an object (its status was read)");
-    match crate::analysis::analyse(&case, dir, &record) {
-        Ok(Some(k)) => {
-            obj.insert("key_numbers".into(), k);
-        }
-        Ok(None) => {
-            obj.remove("key_numbers");
-        }
+    let before = summary.key_numbers.clone();
+    summary.key_numbers = match crate::analysis::analyse(&case, dir, &record) {
+        Ok(k) => k,
         Err(e) => {
             problems.push(format!("the analysis failed: {e}"));
-            obj.insert("key_numbers".into(), json!({ "error": e }));
+            Some(json!({ "error": e }))
         }
-    }
+    };
     if draw_figures && !case.spec.output.figures.is_empty() {
         let figures = match crate::figures::case_figures(&case, dir, &record, &summary) {
-            Ok(files) => json!(files),
+            Ok(files) => Figures::Files(files),
             Err(e) => {
                 problems.push(format!("the figures failed: {e}"));
-                json!({ "error": e })
+                Figures::Failed { error: e }
             }
         };
-        summary["figures"] = figures;
+        summary.figures = Some(figures);
     }
     // The key numbers now come from this undex, which need not be the one that ran.
-    summary["reanalysis"] = crate::provenance::describe(None);
+    summary.reanalysis = Some(crate::provenance::describe(None));
     let path = dir.join("summary.json");
-    if let Err(e) = crate::output::write_atomic(&path, serde_json::to_string_pretty(&summary).expect("json").as_bytes())
-    {
+    if let Err(e) = crate::output::write_atomic(&path, summary.to_text().as_bytes()) {
         eprintln!("error: {e}");
         return EXIT_ERROR;
     }
-    let same = before.as_ref() == summary.get("key_numbers");
+    let same = before == summary.key_numbers;
     eprintln!(
         "undex: {} analysed again: key numbers {}{}; {}",
         case.name(),
@@ -215,8 +208,8 @@ pub fn command(dir: &Path, draw_figures: bool) -> i32 {
 }
 
 /// A note when gauges.csv holds fewer samples than the run took (one per step and t = 0).
-fn thinned_note(case: &Case, summary: &Value, record: &RunRecord) -> String {
-    let steps = summary["steps"].as_u64().unwrap_or(0) as usize;
+fn thinned_note(case: &Case, summary: &Summary, record: &RunRecord) -> String {
+    let steps = summary.steps as usize;
     if case.gauges.is_empty() || record.gauge_time.len() > steps {
         return String::new();
     }
@@ -225,4 +218,14 @@ fn thinned_note(case: &Case, summary: &Value, record: &RunRecord) -> String {
         record.gauge_time.len(),
         steps + 1
     )
+}
+
+/// Whether summary.json is that of a study (`undex reproduce`): a list of runs.
+fn is_study_summary(bytes: &[u8]) -> bool {
+    #[derive(serde::Deserialize)]
+    struct Study {
+        #[allow(dead_code)]
+        runs: Vec<serde_json::Value>,
+    }
+    serde_json::from_slice::<Study>(bytes).is_ok()
 }

@@ -27,6 +27,7 @@
 //! and only if the case has an outer pressure boundary.
 
 use crate::case::{Case, Layout, Setup};
+use crate::summary::Status;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 use undex_core::particles::{HalfStep, ParticleState, Rates};
@@ -519,19 +520,19 @@ impl Checkpoint {
 /// its case.
 pub fn resumable(dir: &Path) -> Result<(Case, Checkpoint), String> {
     let summary = dir.join("summary.json");
-    let previous = std::fs::read(&summary).ok().and_then(|b| serde_json::from_slice::<serde_json::Value>(&b).ok());
-    match previous.as_ref().and_then(|v| v["status"].as_str()) {
-        Some("completed") => {
+    let previous = crate::summary::read(&summary).ok();
+    match previous.as_ref().map(|s| s.status) {
+        Some(Status::Completed) => {
             return Err(format!(
                 "{}: the run is already completed; there is nothing to resume (run the case again into a new directory with --out)",
                 summary.display()
             ))
         }
-        Some("failed") => {
+        Some(Status::Failed) => {
             return Err(format!(
                 "{}: the run failed ({}); resuming would fail the same way (its checkpoint holds the state at the start of the failing step, kept for inspection)",
                 summary.display(),
-                previous.as_ref().and_then(|v| v["failure"]["message"].as_str()).unwrap_or("see the summary")
+                previous.as_ref().and_then(|s| s.failure.as_ref()).map_or("see the summary", |f| f.message.as_str())
             ))
         }
         _ => {}

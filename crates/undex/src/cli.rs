@@ -276,26 +276,26 @@ fn report(case: &Case, outcome: &crate::run::RunOutcome) {
         RunStatus::Completed => eprintln!(
             "undex: {} completed: {} particles, {} steps, {:.2} s ({:.3e} particle-steps/s); outputs in {}",
             case.name(),
-            s["particles"],
-            s["steps"],
-            s["performance"]["wall_time_s"].as_f64().unwrap_or(0.0),
-            s["performance"]["particle_steps_per_s"].as_f64().unwrap_or(0.0),
+            s.particles,
+            s.steps,
+            s.performance.wall_time_s,
+            s.performance.particle_steps_per_s,
             outcome.out_dir.display()
         ),
         RunStatus::Interrupted(_) => eprintln!(
             "undex: {} stopped at t = {:e} s (step {}); checkpoint written; continue with: undex resume {}",
             case.name(),
-            s["final_time_s"].as_f64().unwrap_or(f64::NAN),
-            s["steps"],
+            s.final_time_s,
+            s.steps,
             outcome.out_dir.display()
         ),
         RunStatus::Failed(f) => {
             eprintln!("undex: {} FAILED: {f}", case.name());
-            if !s["last_good"].is_null() {
+            if let Some(last) = &s.last_good {
                 eprintln!(
                     "undex: last good state (t = {} s): {}",
-                    s["last_good"]["time_s"],
-                    outcome.out_dir.join(s["last_good"]["snapshot"].as_str().unwrap_or("")).display()
+                    serde_json::Value::from(last.time_s),
+                    outcome.out_dir.join(&last.snapshot).display()
                 );
             }
             eprintln!("undex: details in {}", outcome.out_dir.join("summary.json").display());
@@ -304,9 +304,9 @@ fn report(case: &Case, outcome: &crate::run::RunOutcome) {
             eprintln!(
                 "undex: {} stopped at t = {:e} s: an output could not be written: {e}",
                 case.name(),
-                s["final_time_s"].as_f64().unwrap_or(f64::NAN)
+                s.final_time_s
             );
-            if s["checkpoint"].is_string() {
+            if s.checkpoint.is_some() {
                 eprintln!(
                     "undex: the last good checkpoint is kept; once the cause is fixed, continue with: undex resume {}",
                     outcome.out_dir.display()

@@ -12,18 +12,19 @@
 //! * "directivity": with `analysis.kind = "directivity"`, peak pressure and arrival time
 //!   against the polar angle, one curve per distance.
 
+use crate::analysis::directivity;
 use crate::analysis::profiles::{read_profile, Profile};
 use crate::case::schema::AnalysisKind;
 use crate::case::Case;
 use crate::checkpoint::RunRecord;
 use crate::figure_units;
 use crate::plot::{categorical_color, sequential_color, Figure, Panel, Series};
-use serde_json::Value;
+use crate::summary::Summary;
 use std::path::Path;
 
 /// Draw the figures the case asks for; returns their paths relative to `dir` (each PNG,
 /// then its SVG).
-pub fn case_figures(case: &Case, dir: &Path, record: &RunRecord, summary: &Value) -> Result<Vec<String>, String> {
+pub fn case_figures(case: &Case, dir: &Path, record: &RunRecord, summary: &Summary) -> Result<Vec<String>, String> {
     std::fs::create_dir_all(dir.join("figures")).map_err(|e| format!("{}: {e}", dir.display()))?;
     // Read once: field maps draw the files as written, the line figures 2D/3D profiles
     // against the distance from the origin.
@@ -61,7 +62,8 @@ pub fn case_figures(case: &Case, dir: &Path, record: &RunRecord, summary: &Value
                 }
             }
             "directivity" => {
-                if let Some(fig) = directivity_figure(&title, &summary["key_numbers"]) {
+                let key_numbers = summary.key_numbers_as::<directivity::KeyNumbers>();
+                if let Some(fig) = key_numbers.and_then(|k| directivity_figure(&title, &k)) {
                     save("directivity", fig)?;
                 }
             }
@@ -73,16 +75,15 @@ pub fn case_figures(case: &Case, dir: &Path, record: &RunRecord, summary: &Value
 
 /// Peak pressure and arrival time against the polar angle θ, one curve (with markers at
 /// the gauges) per distance, from the directivity analysis; `None` without it.
-fn directivity_figure(title: &str, key_numbers: &Value) -> Option<Figure> {
-    let rings = key_numbers["distances"].as_array()?;
-    let points = |ring: &Value, key: &str| -> Vec<(f64, f64)> {
-        ring["gauges"]
-            .as_array()
-            .map(|g| g.iter().filter_map(|e| Some((e["polar_angle_deg"].as_f64()?, e[key].as_f64()?))).collect())
-            .unwrap_or_default()
+fn directivity_figure(title: &str, key_numbers: &directivity::KeyNumbers) -> Option<Figure> {
+    let rings = &key_numbers.distances;
+    let points = |ring: &directivity::Ring, of: fn(&directivity::DirectionPulse) -> Option<f64>| -> Vec<(f64, f64)> {
+        ring.gauges.iter().filter_map(|e| Some((e.polar_angle_deg, of(e)?))).collect()
     };
-    let top = rings.iter().filter_map(|r| r["peak_max_pa"].as_f64()).fold(0.0, f64::max);
-    let last = rings.iter().flat_map(|r| points(r, "arrival_time_s")).map(|p| p.1).fold(0.0, f64::max);
+    let arrival_of = |e: &directivity::DirectionPulse| e.arrival_time_s;
+    let peak_of = |e: &directivity::DirectionPulse| e.peak_pressure_pa;
+    let top = rings.iter().filter_map(|r| r.peak_max_pa).fold(0.0, f64::max);
+    let last = rings.iter().flat_map(|r| points(r, arrival_of)).map(|p| p.1).fold(0.0, f64::max);
     let (pu, tu) = (figure_units::pressure(top), figure_units::time(last));
     // log pressure: the rings' peaks differ by about the ratio of their distances squared
     let mut peak = Panel::new("polar angle θ from the axis [°]", pu.axis("peak pressure"))
@@ -92,14 +93,14 @@ fn directivity_figure(title: &str, key_numbers: &Value) -> Option<Figure> {
     let mut arrival =
         Panel::new("polar angle θ from the axis [°]", tu.axis("arrival (half peak)")).x_range(0.0, 180.0).legend(true);
     for (k, ring) in rings.iter().enumerate() {
-        let label = match (ring["distance_m"].as_f64(), ring["distance_over_a"].as_f64()) {
-            (Some(r), Some(ra)) => format!("R = {} m (R/a = {})", figure_units::number(r), figure_units::number(ra)),
-            (Some(r), None) => format!("R = {} m", figure_units::number(r)),
-            _ => continue,
+        let r = ring.distance_m;
+        let label = match ring.distance_over_a {
+            Some(ra) => format!("R = {} m (R/a = {})", figure_units::number(r), figure_units::number(ra)),
+            None => format!("R = {} m", figure_units::number(r)),
         };
         let color = categorical_color(k);
-        let p: Vec<(f64, f64)> = points(ring, "peak_pressure_pa").into_iter().map(|(a, v)| (a, pu.of(v))).collect();
-        let t: Vec<(f64, f64)> = points(ring, "arrival_time_s").into_iter().map(|(a, v)| (a, tu.of(v))).collect();
+        let p: Vec<(f64, f64)> = points(ring, peak_of).into_iter().map(|(a, v)| (a, pu.of(v))).collect();
+        let t: Vec<(f64, f64)> = points(ring, arrival_of).into_iter().map(|(a, v)| (a, tu.of(v))).collect();
         peak = peak.with_series(Series::line(label.clone(), p.clone()).color(color));
         peak = peak.with_series(Series::new(p).markers().color(color));
         arrival = arrival.with_series(Series::line(label, t.clone()).color(color));

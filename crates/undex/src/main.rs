@@ -29,6 +29,7 @@ mod provenance;
 mod reference_cmd;
 mod reproduce;
 mod run;
+mod summary;
 
 fn main() {
     // Rust ignores SIGPIPE, so a print into a closed pipe (`undex materials | head`)

@@ -3,7 +3,7 @@
 //! the SHA-256 of the case as run. Written into summary.json and the report; not part of
 //! any comparison between runs.
 
-use serde_json::{json, Value};
+use crate::summary::Provenance;
 use sha2::{Digest, Sha256};
 
 /// SHA-256 of a text, in hex.
@@ -12,23 +12,20 @@ pub fn sha256(text: &str) -> String {
 }
 
 /// The provenance of a run of `case_text` (the case as run, after --set).
-pub fn describe(case_text: Option<&str>) -> Value {
-    let dirty = match env!("UNDEX_GIT_DIRTY") {
-        "true" => json!(true),
-        "false" => json!(false),
-        _ => Value::Null,
+pub fn describe(case_text: Option<&str>) -> Provenance {
+    let git_dirty = match env!("UNDEX_GIT_DIRTY") {
+        "true" => Some(true),
+        "false" => Some(false),
+        _ => None,
     };
-    let mut v = json!({
-        "undex_version": env!("CARGO_PKG_VERSION"),
-        "git_commit": env!("UNDEX_GIT_COMMIT"),
-        "git_dirty": dirty,
-        "rustc": env!("UNDEX_RUSTC"),
-        "date_utc": utc_now(),
-    });
-    if let Some(t) = case_text {
-        v["case_sha256"] = json!(sha256(t));
+    Provenance {
+        undex_version: env!("CARGO_PKG_VERSION").to_string(),
+        git_commit: env!("UNDEX_GIT_COMMIT").to_string(),
+        git_dirty,
+        rustc: env!("UNDEX_RUSTC").to_string(),
+        date_utc: utc_now(),
+        case_sha256: case_text.map(sha256),
     }
-    v
 }
 
 /// The current time as ISO 8601 UTC, to the second.

@@ -18,7 +18,8 @@ use crate::output::dir::OutputDir;
 use crate::output::vtk::{write_pvd, write_vtp, FieldData, PointData, Values};
 use crate::output::{write_atomic, write_atomic_with};
 use crate::progress::Progress;
-use serde_json::{json, Value};
+use crate::summary::{self, Components, Summary};
+use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
@@ -95,12 +96,13 @@ pub enum RunStatus {
 }
 
 impl RunStatus {
-    pub fn name(&self) -> &'static str {
+    /// The status as summary.json records it.
+    pub fn summary_status(&self) -> summary::Status {
         match self {
-            RunStatus::Completed => "completed",
-            RunStatus::Interrupted(_) => "interrupted",
-            RunStatus::Failed(_) => "failed",
-            RunStatus::OutputFailed(_) => "output_failed",
+            RunStatus::Completed => summary::Status::Completed,
+            RunStatus::Interrupted(_) => summary::Status::Interrupted,
+            RunStatus::Failed(_) => summary::Status::Failed,
+            RunStatus::OutputFailed(_) => summary::Status::OutputFailed,
         }
     }
 }
@@ -109,7 +111,7 @@ impl RunStatus {
 #[derive(Clone, Debug)]
 pub struct RunOutcome {
     pub status: RunStatus,
-    pub summary: Value,
+    pub summary: Summary,
     pub out_dir: PathBuf,
     /// What went wrong after a completed simulation (its analysis, its figures).
     pub problems: Vec<String>,
@@ -193,22 +195,22 @@ fn totals_vec(t: &Totals) -> Vec<f64> {
 }
 
 /// The momentum of a totals vector: the number in 1D, the vector in 2D/3D.
-fn momentum(v: &[f64]) -> Value {
+fn momentum(v: &[f64]) -> Components {
     if v.len() == 4 {
-        json!(v[1])
+        Components::One(v[1])
     } else {
-        json!([v[1]].iter().chain(&v[4..]).collect::<Vec<_>>())
+        Components::Many([v[1]].iter().chain(&v[4..]).copied().collect())
     }
 }
 
-fn totals_json(v: &[f64]) -> Value {
-    json!({
-        "mass_kg": v[0],
-        "momentum_kg_m_s": momentum(v),
-        "kinetic_energy_j": v[2],
-        "internal_energy_j": v[3],
-        "total_energy_j": v[2] + v[3],
-    })
+fn summary_totals(v: &[f64]) -> summary::Totals {
+    summary::Totals {
+        mass_kg: v[0],
+        momentum_kg_m_s: momentum(v),
+        kinetic_energy_j: v[2],
+        internal_energy_j: v[3],
+        total_energy_j: v[2] + v[3],
+    }
 }
 
 struct Writer<'a> {
@@ -637,8 +639,8 @@ fn run_with<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>>(
     progress.finish();
 
     // --- what happened
-    let mut failure_json = Value::Null;
-    let mut last_good_json = Value::Null;
+    let mut failure = None;
+    let mut last_good = None;
     let mut problems = Vec::new();
     // The first output error decides the status (unless the simulation failed first).
     let mut output_error = |status: &mut RunStatus, e: std::io::Error| match status {
@@ -646,15 +648,18 @@ fn run_with<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>>(
         _ => problems.push(e.to_string()),
     };
     if let RunStatus::Failed(f) = &status {
-        failure_json = json!({
-            "message": f.to_string(),
-            "quantity": f.quantity,
-            "problem": f.problem,
-            "step": f.step,
-            "time_s": f.time,
-            "particle": f.particle.as_ref().map(|p| json!({
-                "index": p.index, "id": p.id, "material": p.material, "position_m": p.position,
-            })),
+        failure = Some(summary::FailureInfo {
+            message: f.to_string(),
+            quantity: f.quantity.clone(),
+            problem: f.problem.clone(),
+            step: f.step,
+            time_s: f.time,
+            particle: f.particle.as_ref().map(|p| summary::FailedParticle {
+                index: p.index,
+                id: p.id,
+                material: p.material.clone(),
+                position_m: p.position.clone(),
+            }),
         });
         if let Some((x, fields, t, step)) = sim.last_good() {
             let written = writer
@@ -662,7 +667,7 @@ fn run_with<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>>(
                 .and_then(|snap| writer.profile("last_good", t, x, fields, &sim.state).map(|prof| (snap, prof)));
             match written {
                 Ok((snap, prof)) => {
-                    last_good_json = json!({ "time_s": t, "step": step, "snapshot": snap, "profile": prof })
+                    last_good = Some(summary::LastGood { time_s: t, step, snapshot: snap, profile: prof })
                 }
                 Err(e) => output_error(&mut status, e),
             }
@@ -680,14 +685,13 @@ fn run_with<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>>(
             Err(e) => output_error(&mut status, e),
         }
     }
-    let mut analysis = Value::Null;
+    let mut key_numbers = None;
     if status == RunStatus::Completed {
         match crate::analysis::analyse(case, dir, &record) {
-            Ok(Some(k)) => analysis = k,
-            Ok(None) => {}
+            Ok(k) => key_numbers = k,
             Err(e) => {
                 problems.push(format!("the analysis failed: {e}"));
-                analysis = json!({ "error": e });
+                key_numbers = Some(json!({ "error": e }));
             }
         }
     }
@@ -696,13 +700,13 @@ fn run_with<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>>(
             // not even the earlier one: a completed run keeps no checkpoint
             checkpoint_path = dir.join(CHECKPOINT).is_file().then(|| CHECKPOINT.to_string());
         }
-        failure_json = json!({
-            "message": message,
-            "quantity": "output",
-            "problem": message,
-            "step": sim.step(),
-            "time_s": sim.time(),
-            "particle": null,
+        failure = Some(summary::FailureInfo {
+            message: message.clone(),
+            quantity: "output".to_string(),
+            problem: message.clone(),
+            step: sim.step(),
+            time_s: sim.time(),
+            particle: None,
         });
     }
 
@@ -723,31 +727,29 @@ fn run_with<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>>(
         (Some(fin), n) if n == 3 + D => {
             let e0 = initial[2] + initial[3];
             let e1 = fin[2] + fin[3];
-            let mut c = json!({
-                "initial": totals_json(&initial),
-                "final": totals_json(fin),
-                "relative_mass_change": (fin[0] - initial[0]) / initial[0],
-                "relative_energy_change": (e1 - e0) / e0.abs().max(f64::MIN_POSITIVE),
-                "momentum_change_kg_m_s": if D == 1 {
-                    json!(fin[1] - initial[1])
-                } else {
-                    json!([1].into_iter().chain(4..3 + D).map(|k| fin[k] - initial[k]).collect::<Vec<_>>())
-                },
-            });
             // An outer pressure boundary does work on the particles: the balance is
             // E1 − E0 − W_b (momentum is not conserved: the outside pushes).
-            if let Some(w) = sim.boundary_work() {
-                c["boundary_work_j"] = json!(w);
-                c["relative_energy_balance"] = json!((e1 - e0 - w) / e0.abs().max(f64::MIN_POSITIVE));
-            }
-            c
+            let w = sim.boundary_work();
+            Some(summary::Conservation {
+                initial: summary_totals(&initial),
+                last: summary_totals(fin),
+                relative_mass_change: finite((fin[0] - initial[0]) / initial[0]),
+                relative_energy_change: finite((e1 - e0) / e0.abs().max(f64::MIN_POSITIVE)),
+                momentum_change_kg_m_s: if D == 1 {
+                    Components::One(fin[1] - initial[1])
+                } else {
+                    Components::Many([1].into_iter().chain(4..3 + D).map(|k| fin[k] - initial[k]).collect())
+                },
+                boundary_work_j: w,
+                relative_energy_balance: w.map(|w| (e1 - e0 - w) / e0.abs().max(f64::MIN_POSITIVE)),
+            })
         }
-        _ => Value::Null,
+        _ => None,
     };
     let phase = sim.phase_times();
     let segment_steps = steps - start_step;
     let segment_time = wall.elapsed().as_secs_f64();
-    let gauges: Vec<Value> = case
+    let gauges: Vec<summary::Gauge> = case
         .gauges
         .iter()
         .enumerate()
@@ -760,85 +762,93 @@ fn run_with<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>>(
                     peak_t = record.gauge_time[j];
                 }
             }
-            json!({
-                "name": g.name,
-                "kind": if g.particle.is_some() { "lagrangian" } else { "fixed" },
-                "position_m": if D == 1 { json!(g.position[0]) } else { json!(g.position) },
-                "particle_id": g.particle,
-                "peak_pressure_pa": finite_or_null(peak),
-                "peak_time_s": finite_or_null(peak_t),
-            })
+            summary::Gauge {
+                name: g.name.clone(),
+                kind: if g.particle.is_some() { "lagrangian" } else { "fixed" }.to_string(),
+                position_m: if D == 1 { Components::One(g.position[0]) } else { Components::Many(g.position.clone()) },
+                particle_id: g.particle,
+                peak_pressure_pa: finite(peak),
+                peak_time_s: finite(peak_t),
+            }
         })
         .collect();
-    let mut summary = json!({
-        "undex_version": env!("CARGO_PKG_VERSION"),
-        "case": {
-            "name": case.name(),
-            "title": case.spec.case.title,
-            "file": case.path.display().to_string(),
-            "dimension": D,
-            "geometry": format!("{:?}", case.geometry()).to_lowercase(),
-            "detonation_model": case.spec.detonation.as_ref().map(|d| format!("{:?}", d.model).to_lowercase()),
-            "ambient_pressure_pa": case.ambient_pressure_pa,
+    let listed = |files: &[(f64, String)]| -> Vec<summary::Output> {
+        files.iter().map(|(t, p)| summary::Output { time_s: *t, path: p.clone() }).collect()
+    };
+    let mut summary = Summary {
+        undex_version: env!("CARGO_PKG_VERSION").to_string(),
+        case: summary::CaseInfo {
+            name: case.name().to_string(),
+            title: case.spec.case.title.clone(),
+            file: case.path.display().to_string(),
+            dimension: D,
+            geometry: format!("{:?}", case.geometry()).to_lowercase(),
+            detonation_model: case.spec.detonation.as_ref().map(|d| format!("{:?}", d.model).to_lowercase()),
+            ambient_pressure_pa: case.ambient_pressure_pa,
         },
-        "status": status.name(),
-        "warnings": case.warnings,
-        "failure": failure_json,
-        "last_good": last_good_json,
-        "checkpoint": checkpoint_path,
-        "particles": n,
-        "steps": steps,
-        "end_time_s": end,
-        "final_time_s": sim.time(),
-        "time_step_s": { "min": finite_or_null(record.dt_range.0), "max": finite_or_null(record.dt_range.1) },
-        "conservation": conservation,
-        "profiles": record.profiles.iter().map(|(t, p)| json!({"time_s": t, "path": p})).collect::<Vec<_>>(),
-        "lines": case.lines.iter().map(|l| json!({
-            "name": l.name,
-            "from_m": l.from,
-            "to_m": l.to,
-            "points": l.points,
-            "files": (0..record.next_output).map(|k| json!({"time_s": times[k], "path": l.file(k)})).collect::<Vec<_>>(),
-        })).collect::<Vec<_>>(),
-        "snapshots": {
-            "collection": if out.snapshots { json!("snapshots/particles.pvd") } else { Value::Null },
-            "files": record.snapshots.iter().map(|(t, p)| json!({"time_s": t, "path": p})).collect::<Vec<_>>(),
+        status: status.summary_status(),
+        warnings: case.warnings.clone(),
+        failure,
+        last_good,
+        checkpoint: checkpoint_path,
+        particles: n,
+        steps,
+        end_time_s: end,
+        final_time_s: sim.time(),
+        time_step_s: summary::TimeStepRange { min: finite(record.dt_range.0), max: finite(record.dt_range.1) },
+        conservation,
+        profiles: listed(&record.profiles),
+        lines: case
+            .lines
+            .iter()
+            .map(|l| summary::Line {
+                name: l.name.clone(),
+                from_m: l.from.clone(),
+                to_m: l.to.clone(),
+                points: l.points,
+                files: (0..record.next_output).map(|k| summary::Output { time_s: times[k], path: l.file(k) }).collect(),
+            })
+            .collect(),
+        snapshots: summary::Snapshots {
+            collection: out.snapshots.then(|| "snapshots/particles.pvd".to_string()),
+            files: listed(&record.snapshots),
         },
-        "gauges_csv": "gauges.csv",
-        "gauges": gauges,
-        "performance": {
-            "wall_time_s": wall_time,
-            "threads": rayon::current_num_threads(),
-            "particle_steps_per_s": (n as f64 * segment_steps as f64) / segment_time.max(1e-9),
-            "pair_interactions_per_s": sim.pair_interactions() as f64 / segment_time.max(1e-9),
-            "phase_times_s": {
-                "predict_eos": phase.predict_eos,
-                "boundaries": phase.boundaries,
-                "neighbours": phase.neighbours,
-                "rates": phase.rates,
-                "integrate": phase.integrate,
-                "gauges": phase.gauges,
-                "outputs_and_rest": (segment_time - phase.total()).max(0.0),
+        gauges_csv: "gauges.csv".to_string(),
+        gauges,
+        performance: summary::Performance {
+            wall_time_s: wall_time,
+            threads: rayon::current_num_threads(),
+            particle_steps_per_s: (n as f64 * segment_steps as f64) / segment_time.max(1e-9),
+            pair_interactions_per_s: sim.pair_interactions() as f64 / segment_time.max(1e-9),
+            phase_times_s: summary::PhaseTimes {
+                predict_eos: phase.predict_eos,
+                boundaries: phase.boundaries,
+                neighbours: phase.neighbours,
+                rates: phase.rates,
+                integrate: phase.integrate,
+                gauges: phase.gauges,
+                outputs_and_rest: (segment_time - phase.total()).max(0.0),
             },
-            "peak_memory_bytes": peak_memory_bytes(),
+            peak_memory_bytes: peak_memory_bytes(),
         },
-        "machine": crate::machine::describe(),
-        "provenance": crate::provenance::describe(Some(&case.text)),
-    });
-    if !analysis.is_null() {
-        summary["key_numbers"] = analysis;
-    }
+        machine: crate::machine::describe(),
+        provenance: crate::provenance::describe(Some(&case.text)),
+        key_numbers,
+        figures: None,
+        reanalysis: None,
+        other: serde_json::Map::new(),
+    };
     if status == RunStatus::Completed && opts.draw_figures && !out.figures.is_empty() {
         let figures = match crate::figures::case_figures(case, dir, &record, &summary) {
-            Ok(files) => json!(files),
+            Ok(files) => summary::Figures::Files(files),
             Err(e) => {
                 problems.push(format!("the figures failed: {e}"));
-                json!({ "error": e })
+                summary::Figures::Failed { error: e }
             }
         };
-        summary["figures"] = figures;
+        summary.figures = Some(figures);
     }
-    write_atomic(&dir.join("summary.json"), serde_json::to_string_pretty(&summary).expect("json").as_bytes())?;
+    write_atomic(&dir.join("summary.json"), summary.to_text().as_bytes())?;
     if status == RunStatus::Completed {
         // A completed run keeps no checkpoint (`resume` refuses it; summary.json says why).
         let ck = dir.join("checkpoint");
@@ -873,10 +883,7 @@ fn follow(ids: &[u32], id: u32, hint: &mut usize) -> usize {
     unreachable!("particle {id} is in the state")
 }
 
-fn finite_or_null(v: f64) -> Value {
-    if v.is_finite() {
-        json!(v)
-    } else {
-        Value::Null
-    }
+/// A number for summary.json: `None` (null) where not finite.
+fn finite(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
 }

@@ -17,7 +17,7 @@
 use super::profiles::read_profile;
 use crate::case::Case;
 use crate::checkpoint::RunRecord;
-use serde_json::{json, Value};
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 use undex_core::reference::bubble::{
     cole_bubble_period, cole_maximum_radius, Bubble, InitialState, Liquid, SolveOptions, ATMOSPHERIC_PRESSURE,
@@ -76,23 +76,84 @@ fn extrema(h: &[Sample]) -> (Option<Sample>, Option<Sample>) {
     (Some(refined(h, kmax)), min.map(|k| refined(h, k)))
 }
 
-/// A number for summary.json, null where not finite.
-fn num_or_null(v: f64) -> Value {
+/// A number for summary.json, `None` (null) where not finite.
+fn num_or_null(v: f64) -> Option<f64> {
     super::underwater::opt(Some(v))
 }
 
-/// (a − b)/b, null where either is missing or b = 0.
-fn pct(a: f64, b: f64) -> Value {
+/// (a − b)/b, `None` where either is missing or b = 0.
+fn pct(a: f64, b: f64) -> Option<f64> {
     num_or_null((a - b) / b)
 }
 
-pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, String> {
-    let mut out = super::underwater::analyse(case, dir, record)?;
+/// The key numbers of a bubble run: the underwater analysis' and the bubble's.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct KeyNumbers {
+    #[serde(flatten)]
+    pub underwater: super::underwater::KeyNumbers,
+    pub bubble: BubbleNumbers,
+}
+
+/// The bubble's first period, measured and from the references (`None`: not found).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct BubbleNumbers {
+    pub reference: String,
+    pub depth_m: f64,
+    pub radius_sampling_s: f64,
+    pub max_radius_m: Option<f64>,
+    pub max_radius_time_s: Option<f64>,
+    pub period_s: Option<f64>,
+    pub min_radius_m: Option<f64>,
+    pub bubble_energy_j: Option<f64>,
+    pub bubble_energy_fraction: Option<f64>,
+    pub pulses: Vec<BubblePulse>,
+    pub shock_energy: Vec<ShockEnergy>,
+    pub keller_miksis: KellerMiksis,
+    pub cole: ColeBubble,
+}
+
+/// The bubble pulse at a gauge: the largest overpressure after R_max.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct BubblePulse {
+    pub name: String,
+    pub position_m: f64,
+    pub pulse_peak_overpressure_pa: Option<f64>,
+    pub pulse_peak_time_s: Option<f64>,
+}
+
+/// The shock's energy through the sphere of a gauge, and its share of the charge's.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct ShockEnergy {
+    pub name: String,
+    pub shock_energy_j: Option<f64>,
+    pub shock_energy_fraction: Option<f64>,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct KellerMiksis {
+    /// "constant-volume" or "cj".
+    pub initial_state: String,
+    pub max_radius_m: Option<f64>,
+    pub period_s: Option<f64>,
+    pub error: Option<String>,
+    pub max_radius_deviation: Option<f64>,
+    pub period_deviation: Option<f64>,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct ColeBubble {
+    pub max_radius_m: Option<f64>,
+    pub period_s: Option<f64>,
+    pub max_radius_deviation: Option<f64>,
+    pub period_deviation: Option<f64>,
+}
+
+pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<KeyNumbers, String> {
+    let out = super::underwater::analyse(case, dir, record)?;
     let (jwl, ex) = super::slab::explosive(case)?;
     let (_, w) = super::underwater::charge(case)?;
     let mass = w.ok_or("the bubble analysis needs a spherical charge")?;
-    let rho_w = out["water_density_kg_m3"].as_f64().unwrap_or(f64::NAN);
-    let c_w = out["water_sound_speed_m_s"].as_f64().unwrap_or(f64::NAN);
+    let (rho_w, c_w) = (out.water_density_kg_m3, out.water_sound_speed_m_s);
     let p_inf = case.ambient_pressure_pa;
     if p_inf <= 0.0 {
         return Err("the bubble analysis needs an ambient pressure ([ambient])".into());
@@ -109,7 +170,7 @@ pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, Str
 
     // The bubble pulse at each gauge: the largest overpressure after R_max.
     let t_max = max.map_or(f64::INFINITY, |m| m.0);
-    let pulses: Vec<Value> = case
+    let pulses: Vec<BubblePulse> = case
         .gauges
         .iter()
         .enumerate()
@@ -121,28 +182,31 @@ pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, Str
                 .filter(|(t, _)| **t > t_max)
                 .map(|(t, p)| (*t, p - p_inf))
                 .fold((f64::NAN, f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a });
-            json!({"name": g.name, "position_m": g.position[0],
-                   "pulse_peak_overpressure_pa": num_or_null(p),
-                   "pulse_peak_time_s": num_or_null(t)})
+            BubblePulse {
+                name: g.name.clone(),
+                position_m: g.position[0],
+                pulse_peak_overpressure_pa: num_or_null(p),
+                pulse_peak_time_s: num_or_null(t),
+            }
         })
         .collect();
 
     // The shock's share of the energy at each gauge: 4π r² × the energy flux density
     // (Cole 1948, §7.4: the energy that has crossed the sphere of radius r, to 6.7 θ).
-    let shock_energy: Vec<Value> = out["gauges"]
-        .as_array()
-        .map(|gs| {
-            gs.iter()
-                .map(|g| {
-                    let r = g["position_m"].as_f64().unwrap_or(f64::NAN);
-                    let flux = g["energy_flux_j_m2"].as_f64().unwrap_or(f64::NAN);
-                    let e = 4.0 * std::f64::consts::PI * r * r * flux;
-                    json!({"name": g["name"], "shock_energy_j": num_or_null(e),
-                           "shock_energy_fraction": num_or_null(e / (mass * ex.specific_energy))})
-                })
-                .collect()
+    let shock_energy: Vec<ShockEnergy> = out
+        .gauges
+        .iter()
+        .map(|g| {
+            let r = g.position_m;
+            let flux = g.energy_flux_j_m2.unwrap_or(f64::NAN);
+            let e = 4.0 * std::f64::consts::PI * r * r * flux;
+            ShockEnergy {
+                name: g.name.clone(),
+                shock_energy_j: num_or_null(e),
+                shock_energy_fraction: num_or_null(e / (mass * ex.specific_energy)),
+            }
         })
-        .unwrap_or_default();
+        .collect();
     // Keller–Miksis with the case's water and explosive.
     let state = match case.spec.detonation.as_ref().map(|d| d.model) {
         Some(crate::case::schema::DetonationKind::Artificial) => InitialState::ConstantVolume,
@@ -162,34 +226,35 @@ pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, Str
     let cole_r = cole_maximum_radius(mass, depth).unwrap_or(f64::NAN);
     let e_b = 4.0 / 3.0 * std::f64::consts::PI * r_max.powi(3) * p_inf;
     let num = num_or_null;
-    out["bubble"] = json!({
-        "reference": "Keller-Miksis with the products on their JWL isentrope (in-project); Cole's TNT similitude",
-        "depth_m": depth,
-        "radius_sampling_s": sampling,
-        "max_radius_m": num(r_max),
-        "max_radius_time_s": num(max.map_or(f64::NAN, |m| m.0)),
-        "period_s": num(period),
-        "min_radius_m": num(min.map_or(f64::NAN, |m| m.1)),
-        "bubble_energy_j": num(e_b),
-        "bubble_energy_fraction": num(e_b / (mass * ex.specific_energy)),
-        "pulses": pulses,
-        "shock_energy": shock_energy,
-        "keller_miksis": {
-            "initial_state": if state == InitialState::ConstantVolume { "constant-volume" } else { "cj" },
-            "max_radius_m": num(km_rmax),
-            "period_s": num(km_period),
-            "error": km.as_ref().err(),
-            "max_radius_deviation": pct(r_max, km_rmax),
-            "period_deviation": pct(period, km_period),
+    let bubble = BubbleNumbers {
+        reference: "Keller-Miksis with the products on their JWL isentrope (in-project); Cole's TNT similitude"
+            .to_string(),
+        depth_m: depth,
+        radius_sampling_s: sampling,
+        max_radius_m: num(r_max),
+        max_radius_time_s: num(max.map_or(f64::NAN, |m| m.0)),
+        period_s: num(period),
+        min_radius_m: num(min.map_or(f64::NAN, |m| m.1)),
+        bubble_energy_j: num(e_b),
+        bubble_energy_fraction: num(e_b / (mass * ex.specific_energy)),
+        pulses,
+        shock_energy,
+        keller_miksis: KellerMiksis {
+            initial_state: if state == InitialState::ConstantVolume { "constant-volume" } else { "cj" }.to_string(),
+            max_radius_m: num(km_rmax),
+            period_s: num(km_period),
+            error: km.as_ref().err().cloned(),
+            max_radius_deviation: pct(r_max, km_rmax),
+            period_deviation: pct(period, km_period),
         },
-        "cole": {
-            "max_radius_m": num(cole_r),
-            "period_s": num(cole_t),
-            "max_radius_deviation": pct(r_max, cole_r),
-            "period_deviation": pct(period, cole_t),
+        cole: ColeBubble {
+            max_radius_m: num(cole_r),
+            period_s: num(cole_t),
+            max_radius_deviation: pct(r_max, cole_r),
+            period_deviation: pct(period, cole_t),
         },
-    });
-    Ok(out)
+    };
+    Ok(KeyNumbers { underwater: out, bubble })
 }
 
 #[cfg(test)]

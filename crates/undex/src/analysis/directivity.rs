@@ -20,7 +20,7 @@
 use crate::case::schema::{BoundaryKind, GeometryKind};
 use crate::case::Case;
 use crate::checkpoint::RunRecord;
-use serde_json::{json, Value};
+use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 use std::path::Path;
 use undex_core::gauge_analysis::{analyse_pulse, PulseAnalysis};
@@ -49,7 +49,48 @@ fn solid_angle_integral(dirs: &[Direction], f: impl Fn(&PulseAnalysis) -> f64) -
     Some((integral, weight))
 }
 
-pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, String> {
+/// The key numbers of a directivity run: one ring of gauges per distance.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct KeyNumbers {
+    pub reference: String,
+    pub centre_m: Vec<f64>,
+    pub charge_size_m: Option<f64>,
+    pub mirrored_about_the_centre_plane: bool,
+    pub water_impedance_kg_m2_s: f64,
+    pub distances: Vec<Ring>,
+}
+
+/// The gauges at one distance, by polar angle, and their solid-angle means.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Ring {
+    pub distance_m: f64,
+    pub distance_over_a: Option<f64>,
+    pub gauges: Vec<DirectionPulse>,
+    pub peak_min_pa: Option<f64>,
+    pub peak_min_angle_deg: Option<f64>,
+    pub peak_max_pa: Option<f64>,
+    pub peak_max_angle_deg: Option<f64>,
+    pub peak_max_over_min: Option<f64>,
+    pub mean_peak_over_directions_pa: Option<f64>,
+    pub shock_energy_through_sphere_j: Option<f64>,
+    pub energy_window_truncated: bool,
+}
+
+/// The pulse at one gauge of a ring (`None` where it did not reach the gauge).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct DirectionPulse {
+    pub name: String,
+    pub position_m: Vec<f64>,
+    pub polar_angle_deg: f64,
+    pub peak_pressure_pa: Option<f64>,
+    pub peak_time_s: Option<f64>,
+    pub arrival_time_s: Option<f64>,
+    pub decay_time_s: Option<f64>,
+    pub impulse_pa_s: Option<f64>,
+    pub energy_flux_j_m2: Option<f64>,
+}
+
+pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<KeyNumbers, String> {
     let _ = dir;
     let spec = case.spec.analysis.as_ref().ok_or("no [analysis]")?;
     let d = case.dimension();
@@ -118,44 +159,42 @@ pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, Str
         // weight divides out, so an isotropic flux gives 4π R² E exactly
         let shock_energy = over_sphere(|p| p.energy_flux).map(|(i, w)| 4.0 * PI * distance * distance * i / w);
         let truncated = directions.iter().any(|d| d.pulse.is_some_and(|p| p.window_truncated));
-        let entries: Vec<Value> = directions
+        let entries: Vec<DirectionPulse> = directions
             .iter()
-            .map(|d| {
-                json!({
-                    "name": case.gauges[d.gauge].name,
-                    "position_m": case.gauges[d.gauge].position,
-                    "polar_angle_deg": deg(d.angle),
-                    "peak_pressure_pa": opt(d.pulse.map(|p| p.peak_pressure)),
-                    "peak_time_s": opt(d.pulse.map(|p| p.peak_time)),
-                    "arrival_time_s": opt(d.pulse.map(|p| p.arrival_time)),
-                    "decay_time_s": opt(d.pulse.and_then(|p| p.decay_time)),
-                    "impulse_pa_s": opt(d.pulse.map(|p| p.impulse)),
-                    "energy_flux_j_m2": opt(d.pulse.map(|p| p.energy_flux)),
-                })
+            .map(|d| DirectionPulse {
+                name: case.gauges[d.gauge].name.clone(),
+                position_m: case.gauges[d.gauge].position.clone(),
+                polar_angle_deg: deg(d.angle),
+                peak_pressure_pa: opt(d.pulse.map(|p| p.peak_pressure)),
+                peak_time_s: opt(d.pulse.map(|p| p.peak_time)),
+                arrival_time_s: opt(d.pulse.map(|p| p.arrival_time)),
+                decay_time_s: opt(d.pulse.and_then(|p| p.decay_time)),
+                impulse_pa_s: opt(d.pulse.map(|p| p.impulse)),
+                energy_flux_j_m2: opt(d.pulse.map(|p| p.energy_flux)),
             })
             .collect();
-        out.push(json!({
-            "distance_m": distance,
-            "distance_over_a": opt(a.map(|a| distance / a)),
-            "gauges": entries,
-            "peak_min_pa": opt(min.map(|m| m.1)),
-            "peak_min_angle_deg": opt(min.map(|m| deg(m.0))),
-            "peak_max_pa": opt(max.map(|m| m.1)),
-            "peak_max_angle_deg": opt(max.map(|m| deg(m.0))),
-            "peak_max_over_min": opt(min.zip(max).map(|(lo, hi)| hi.1 / lo.1)),
-            "mean_peak_over_directions_pa": opt(mean_peak),
-            "shock_energy_through_sphere_j": opt(shock_energy),
-            "energy_window_truncated": truncated,
-        }));
+        out.push(Ring {
+            distance_m: *distance,
+            distance_over_a: opt(a.map(|a| distance / a)),
+            gauges: entries,
+            peak_min_pa: opt(min.map(|m| m.1)),
+            peak_min_angle_deg: opt(min.map(|m| deg(m.0))),
+            peak_max_pa: opt(max.map(|m| m.1)),
+            peak_max_angle_deg: opt(max.map(|m| deg(m.0))),
+            peak_max_over_min: opt(min.zip(max).map(|(lo, hi)| hi.1 / lo.1)),
+            mean_peak_over_directions_pa: opt(mean_peak),
+            shock_energy_through_sphere_j: opt(shock_energy),
+            energy_window_truncated: truncated,
+        });
     }
-    Ok(json!({
-        "reference": "peak pressure against the polar angle from the axis at fixed distances from the charge centre; solid-angle means and the shock energy through each sphere, 4 pi R^2 times the solid-angle mean energy flux",
-        "centre_m": centre,
-        "charge_size_m": opt(a),
-        "mirrored_about_the_centre_plane": mirrored,
-        "water_impedance_kg_m2_s": rho_w * c_w,
-        "distances": out,
-    }))
+    Ok(KeyNumbers {
+        reference: "peak pressure against the polar angle from the axis at fixed distances from the charge centre; solid-angle means and the shock energy through each sphere, 4 pi R^2 times the solid-angle mean energy flux".to_string(),
+        centre_m: centre,
+        charge_size_m: opt(a),
+        mirrored_about_the_centre_plane: mirrored,
+        water_impedance_kg_m2_s: rho_w * c_w,
+        distances: out,
+    })
 }
 
 #[cfg(test)]

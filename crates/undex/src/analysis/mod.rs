@@ -1,5 +1,7 @@
 //! Case-specific checks of a finished run against its reference solution. The key
-//! numbers go into summary.json under "key_numbers".
+//! numbers go into summary.json under "key_numbers": each analysis has its struct of
+//! them (`underwater::KeyNumbers`, ...), which the readers deserialize
+//! (`crate::summary::Summary::key_numbers_as`).
 
 use crate::case::Case;
 use crate::checkpoint::RunRecord;
@@ -24,17 +26,22 @@ pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Option<Val
     let Some(spec) = &case.spec.analysis else {
         return Ok(None);
     };
-    match spec.kind {
-        AnalysisKind::Sod => sod::analyse(case, dir, record).map(Some),
-        AnalysisKind::SlabDetonation => slab::analyse(case, dir, record).map(Some),
-        AnalysisKind::Noh => noh::analyse(case, dir, record).map(Some),
-        AnalysisKind::Sedov => sedov::analyse(case, dir, record).map(Some),
-        AnalysisKind::Underwater => underwater::analyse(case, dir, record).map(Some),
-        AnalysisKind::ShockWall => shock_wall::analyse(case, dir, record).map(Some),
-        AnalysisKind::Bubble => bubble::analyse(case, dir, record).map(Some),
-        AnalysisKind::WallReflection => wall_reflection::analyse(case, dir, record).map(Some),
-        AnalysisKind::Directivity => directivity::analyse(case, dir, record).map(Some),
+    // As summary.json holds them (its maps sorted by key).
+    fn value<T: serde::Serialize>(k: T) -> Value {
+        serde_json::to_value(k).expect("key numbers serialise")
     }
+    let k = match spec.kind {
+        AnalysisKind::Sod => sod::analyse(case, dir, record).map(value),
+        AnalysisKind::SlabDetonation => slab::analyse(case, dir, record).map(value),
+        AnalysisKind::Noh => noh::analyse(case, dir, record).map(value),
+        AnalysisKind::Sedov => sedov::analyse(case, dir, record).map(value),
+        AnalysisKind::Underwater => underwater::analyse(case, dir, record).map(value),
+        AnalysisKind::ShockWall => shock_wall::analyse(case, dir, record).map(value),
+        AnalysisKind::Bubble => bubble::analyse(case, dir, record).map(value),
+        AnalysisKind::WallReflection => wall_reflection::analyse(case, dir, record).map(value),
+        AnalysisKind::Directivity => directivity::analyse(case, dir, record).map(value),
+    };
+    k.map(Some)
 }
 
 /// The similarity geometry ν of a point problem (Noh, Sedov) in the case's coordinates:

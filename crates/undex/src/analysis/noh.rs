@@ -41,7 +41,7 @@ use super::profiles::{read_profile, Profile};
 use crate::case::velocity::VelocityFieldKind;
 use crate::case::{Case, Layout};
 use crate::checkpoint::RunRecord;
-use serde_json::{json, Value};
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 use undex_core::eos::Eos;
 use undex_core::reference::noh::Noh;
@@ -154,7 +154,77 @@ fn l1_between(p: &Profile, exact: &Noh, lo: f64, hi: f64) -> (f64, usize) {
 }
 
 /// Key numbers of one profile at t > 0.
-fn measure(p: &Profile, exact: &Noh, initial_outer_radius: f64, u0: f64) -> Value {
+/// The key numbers of a Noh run: those of the last profile, and every profile's.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct KeyNumbers {
+    pub reference: String,
+    pub dimension: usize,
+    pub gamma: f64,
+    pub inflow_speed_m_s: f64,
+    pub particles: usize,
+    pub initial_spacing_m: f64,
+    pub exact_post_shock: PostShock,
+    pub initial_pressure_over_post_shock_pressure: f64,
+    pub time_s: f64,
+    pub l1_density: f64,
+    pub l1_radius_m: f64,
+    pub shock_radius_m: Option<f64>,
+    pub exact_shock_radius_m: f64,
+    pub shock_radius_relative_error: Option<f64>,
+    pub velocity_shock_radius_relative_error: Option<f64>,
+    pub plateau_median_density_kg_m3: f64,
+    pub plateau_relative_error: f64,
+    pub plateau_mean_density_kg_m3: f64,
+    pub plateau_mean_relative_error: f64,
+    pub energy_conservation: String,
+    pub by_time: Vec<AtTime>,
+}
+
+/// The exact state behind the shock.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct PostShock {
+    pub density_kg_m3: f64,
+    pub pressure_pa: f64,
+    pub specific_energy_j_kg: f64,
+}
+
+/// One profile against the exact solution.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct AtTime {
+    pub time_s: f64,
+    pub shock_radius_m: Option<f64>,
+    pub exact_shock_radius_m: f64,
+    pub shock_radius_relative_error: Option<f64>,
+    pub shock_threshold_density_kg_m3: f64,
+    pub velocity_shock_radius_m: Option<f64>,
+    pub velocity_shock_radius_relative_error: Option<f64>,
+    pub l1_density: f64,
+    pub l1_radius_m: f64,
+    pub l1_particles: usize,
+    pub l1_density_outside_centre: f64,
+    pub plateau_window_m: [f64; 2],
+    pub plateau_particles: usize,
+    pub plateau_median_density_kg_m3: f64,
+    pub exact_post_shock_density_kg_m3: f64,
+    pub plateau_relative_error: f64,
+    pub plateau_mean_density_kg_m3: f64,
+    pub plateau_mean_relative_error: f64,
+    pub centre: Centre,
+    pub outer_edge_m: f64,
+    pub edge_margin_m: f64,
+}
+
+/// The innermost particle (the wall heating error sits there).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Centre {
+    pub radius_m: Option<f64>,
+    pub density_kg_m3: Option<f64>,
+    pub specific_energy_j_kg: Option<f64>,
+    pub density_over_exact: Option<f64>,
+    pub specific_energy_over_exact: Option<f64>,
+}
+
+fn measure(p: &Profile, exact: &Noh, initial_outer_radius: f64, u0: f64) -> AtTime {
     let t = p.time;
     let rs = exact.shock_radius(t);
     let post = exact.post_shock_state();
@@ -176,40 +246,40 @@ fn measure(p: &Profile, exact: &Noh, initial_outer_radius: f64, u0: f64) -> Valu
     let plateau_median = median(plateau);
     let e_post = 0.5 * u0 * u0;
     let outer_edge = p.x.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-    json!({
-        "time_s": t,
-        "shock_radius_m": shock,
-        "exact_shock_radius_m": rs,
-        "shock_radius_relative_error": shock.map(|s| (s - rs) / rs),
-        "shock_threshold_density_kg_m3": threshold,
-        "velocity_shock_radius_m": velocity_shock,
-        "velocity_shock_radius_relative_error": velocity_shock.map(|s| (s - rs) / rs),
-        "l1_density": l1,
-        "l1_radius_m": r_max,
-        "l1_particles": n_l1,
-        "l1_density_outside_centre": l1_outer,
-        "plateau_window_m": [PLATEAU_WINDOW.0 * rs, PLATEAU_WINDOW.1 * rs],
-        "plateau_particles": n_plateau,
-        "plateau_median_density_kg_m3": plateau_median,
-        "exact_post_shock_density_kg_m3": post.density,
-        "plateau_relative_error": (plateau_median - post.density) / post.density,
-        "plateau_mean_density_kg_m3": plateau_mean,
-        "plateau_mean_relative_error": (plateau_mean - post.density) / post.density,
-        "centre": {
-            "radius_m": p.x.first(),
-            "density_kg_m3": p.density.first(),
-            "specific_energy_j_kg": p.specific_energy.first(),
-            "density_over_exact": p.density.first().map(|d| d / post.density),
-            "specific_energy_over_exact": p.specific_energy.first().map(|e| e / e_post),
+    AtTime {
+        time_s: t,
+        shock_radius_m: shock,
+        exact_shock_radius_m: rs,
+        shock_radius_relative_error: shock.map(|s| (s - rs) / rs),
+        shock_threshold_density_kg_m3: threshold,
+        velocity_shock_radius_m: velocity_shock,
+        velocity_shock_radius_relative_error: velocity_shock.map(|s| (s - rs) / rs),
+        l1_density: l1,
+        l1_radius_m: r_max,
+        l1_particles: n_l1,
+        l1_density_outside_centre: l1_outer,
+        plateau_window_m: [PLATEAU_WINDOW.0 * rs, PLATEAU_WINDOW.1 * rs],
+        plateau_particles: n_plateau,
+        plateau_median_density_kg_m3: plateau_median,
+        exact_post_shock_density_kg_m3: post.density,
+        plateau_relative_error: (plateau_median - post.density) / post.density,
+        plateau_mean_density_kg_m3: plateau_mean,
+        plateau_mean_relative_error: (plateau_mean - post.density) / post.density,
+        centre: Centre {
+            radius_m: p.x.first().copied(),
+            density_kg_m3: p.density.first().copied(),
+            specific_energy_j_kg: p.specific_energy.first().copied(),
+            density_over_exact: p.density.first().map(|d| d / post.density),
+            specific_energy_over_exact: p.specific_energy.first().map(|e| e / e_post),
         },
-        "outer_edge_m": outer_edge,
+        outer_edge_m: outer_edge,
         // Material inside r_max started inside r_max + u0 t; how far that is from the
         // initial outer end of the particle set.
-        "edge_margin_m": initial_outer_radius - (r_max + u0 * t),
-    })
+        edge_margin_m: initial_outer_radius - (r_max + u0 * t),
+    }
 }
 
-pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, String> {
+pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<KeyNumbers, String> {
     let exact = exact_solution(case)?;
     let u0 = inflow_speed(case)?;
     let outer_radius = initial_outer_radius(case);
@@ -224,33 +294,37 @@ pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, Str
     let last = per_time.last().cloned().ok_or("no profile after t = 0 was written")?;
     let post = exact.post_shock_state();
     let p0 = case.spec.regions.iter().filter_map(|r| r.pressure_pa).fold(0.0, f64::max);
-    Ok(json!({
-        "reference": format!(
+    Ok(KeyNumbers {
+        reference: format!(
             "exact Noh (1987) solution, {} (nu = {})",
             ["planar", "cylindrical", "spherical"][exact.nu() as usize - 1],
             exact.nu()
         ),
-        "dimension": case.dimension(),
-        "gamma": ideal_gas_gamma(case)?,
-        "inflow_speed_m_s": u0,
-        "particles": case.particle_count(),
-        "initial_spacing_m": initial_spacing(case),
-        "exact_post_shock": { "density_kg_m3": post.density, "pressure_pa": post.pressure, "specific_energy_j_kg": 0.5 * u0 * u0 },
-        "initial_pressure_over_post_shock_pressure": p0 / post.pressure,
-        "time_s": last["time_s"],
-        "l1_density": last["l1_density"],
-        "l1_radius_m": last["l1_radius_m"],
-        "shock_radius_m": last["shock_radius_m"],
-        "exact_shock_radius_m": last["exact_shock_radius_m"],
-        "shock_radius_relative_error": last["shock_radius_relative_error"],
-        "velocity_shock_radius_relative_error": last["velocity_shock_radius_relative_error"],
-        "plateau_median_density_kg_m3": last["plateau_median_density_kg_m3"],
-        "plateau_relative_error": last["plateau_relative_error"],
-        "plateau_mean_density_kg_m3": last["plateau_mean_density_kg_m3"],
-        "plateau_mean_relative_error": last["plateau_mean_relative_error"],
-        "energy_conservation": "see summary.json \"conservation\"",
-        "by_time": per_time,
-    }))
+        dimension: case.dimension(),
+        gamma: ideal_gas_gamma(case)?,
+        inflow_speed_m_s: u0,
+        particles: case.particle_count(),
+        initial_spacing_m: initial_spacing(case),
+        exact_post_shock: PostShock {
+            density_kg_m3: post.density,
+            pressure_pa: post.pressure,
+            specific_energy_j_kg: 0.5 * u0 * u0,
+        },
+        initial_pressure_over_post_shock_pressure: p0 / post.pressure,
+        time_s: last.time_s,
+        l1_density: last.l1_density,
+        l1_radius_m: last.l1_radius_m,
+        shock_radius_m: last.shock_radius_m,
+        exact_shock_radius_m: last.exact_shock_radius_m,
+        shock_radius_relative_error: last.shock_radius_relative_error,
+        velocity_shock_radius_relative_error: last.velocity_shock_radius_relative_error,
+        plateau_median_density_kg_m3: last.plateau_median_density_kg_m3,
+        plateau_relative_error: last.plateau_relative_error,
+        plateau_mean_density_kg_m3: last.plateau_mean_density_kg_m3,
+        plateau_mean_relative_error: last.plateau_mean_relative_error,
+        energy_conservation: "see summary.json \"conservation\"".to_string(),
+        by_time: per_time,
+    })
 }
 
 #[cfg(test)]

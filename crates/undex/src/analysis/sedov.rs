@@ -26,7 +26,7 @@ use super::profiles::{read_profile, Profile};
 use crate::case::schema::GeometryKind;
 use crate::case::{Case, Layout, Setup};
 use crate::checkpoint::RunRecord;
-use serde_json::{json, Value};
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 use undex_core::boundary::Boundary;
 use undex_core::reference::sedov::Sedov;
@@ -88,7 +88,57 @@ pub fn l1_density(p: &Profile, exact: &Sedov, r_max: f64) -> (f64, usize) {
     (if n > 0 { sum / n as f64 } else { f64::NAN }, n)
 }
 
-fn measure(p: &Profile, exact: &Sedov, rho0: f64) -> Value {
+/// The key numbers of a Sedov run: those of the last profile, and every profile's.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct KeyNumbers {
+    pub reference: String,
+    pub dimension: usize,
+    pub gamma: f64,
+    pub xi0: f64,
+    pub blast_energy_j: f64,
+    pub initial_internal_energy_j: f64,
+    pub initial_energy_over_blast_energy: f64,
+    pub particles: usize,
+    pub time_s: f64,
+    pub l1_density: f64,
+    pub l1_radius_m: f64,
+    pub shock_radius_m: Option<f64>,
+    pub exact_shock_radius_m: f64,
+    pub shock_radius_relative_error: Option<f64>,
+    pub peak_density_kg_m3: f64,
+    pub exact_peak_density_kg_m3: f64,
+    pub peak_density_over_exact: f64,
+    pub energy_conservation: String,
+    pub by_time: Vec<AtTime>,
+}
+
+/// One profile against the exact solution.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct AtTime {
+    pub time_s: f64,
+    pub shock_radius_m: Option<f64>,
+    pub exact_shock_radius_m: f64,
+    pub shock_radius_relative_error: Option<f64>,
+    pub peak_density_kg_m3: f64,
+    pub peak_radius_m: f64,
+    pub exact_peak_density_kg_m3: f64,
+    pub peak_density_over_exact: f64,
+    pub l1_density: f64,
+    pub l1_radius_m: f64,
+    pub l1_particles: usize,
+    pub centre: Centre,
+}
+
+/// The innermost particle against the exact centre pressure.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Centre {
+    pub radius_m: Option<f64>,
+    pub density_kg_m3: Option<f64>,
+    pub pressure_pa: Option<f64>,
+    pub exact_pressure_pa: f64,
+}
+
+fn measure(p: &Profile, exact: &Sedov, rho0: f64) -> AtTime {
     let t = p.time;
     let r_exact = exact.shock_radius(t);
     let g = exact.gamma();
@@ -103,28 +153,28 @@ fn measure(p: &Profile, exact: &Sedov, rho0: f64) -> Value {
     let shock = outermost_crossing(&p.x, &p.density, 0.5 * (rho0 + peak));
     let r_max = L1_RADIUS_OVER_SHOCK * r_exact;
     let (l1, n) = l1_density(p, exact, r_max);
-    json!({
-        "time_s": t,
-        "shock_radius_m": shock,
-        "exact_shock_radius_m": r_exact,
-        "shock_radius_relative_error": shock.map(|s| (s - r_exact) / r_exact),
-        "peak_density_kg_m3": peak,
-        "peak_radius_m": peak_r,
-        "exact_peak_density_kg_m3": jump,
-        "peak_density_over_exact": peak / jump,
-        "l1_density": l1,
-        "l1_radius_m": r_max,
-        "l1_particles": n,
-        "centre": {
-            "radius_m": p.x.first(),
-            "density_kg_m3": p.density.first(),
-            "pressure_pa": p.pressure.first(),
-            "exact_pressure_pa": exact.sample(0.0, t).pressure,
+    AtTime {
+        time_s: t,
+        shock_radius_m: shock,
+        exact_shock_radius_m: r_exact,
+        shock_radius_relative_error: shock.map(|s| (s - r_exact) / r_exact),
+        peak_density_kg_m3: peak,
+        peak_radius_m: peak_r,
+        exact_peak_density_kg_m3: jump,
+        peak_density_over_exact: peak / jump,
+        l1_density: l1,
+        l1_radius_m: r_max,
+        l1_particles: n,
+        centre: Centre {
+            radius_m: p.x.first().copied(),
+            density_kg_m3: p.density.first().copied(),
+            pressure_pa: p.pressure.first().copied(),
+            exact_pressure_pa: exact.sample(0.0, t).pressure,
         },
-    })
+    }
 }
 
-pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, String> {
+pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<KeyNumbers, String> {
     let exact = exact_solution(case)?;
     let e = case.spec.analysis.as_ref().and_then(|a| a.blast_energy_j).unwrap_or(f64::NAN);
     let rho0 = super::background_region(case)?.density_kg_m3.unwrap_or(f64::NAN);
@@ -138,29 +188,29 @@ pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, Str
         per_time.push(measure(&p, &exact, rho0));
     }
     let last = per_time.last().cloned().ok_or("no profile after t = 0 was written")?;
-    Ok(json!({
-        "reference": format!(
+    Ok(KeyNumbers {
+        reference: format!(
             "exact Sedov-Taylor self-similar solution, {} (nu = {})",
             ["planar", "cylindrical", "spherical"][exact.nu() as usize - 1],
             exact.nu()
         ),
-        "dimension": case.dimension(),
-        "gamma": exact.gamma(),
-        "xi0": exact.xi0(),
-        "blast_energy_j": e,
-        "initial_internal_energy_j": deposited,
-        "initial_energy_over_blast_energy": deposited / e,
-        "particles": case.particle_count(),
-        "time_s": last["time_s"],
-        "l1_density": last["l1_density"],
-        "l1_radius_m": last["l1_radius_m"],
-        "shock_radius_m": last["shock_radius_m"],
-        "exact_shock_radius_m": last["exact_shock_radius_m"],
-        "shock_radius_relative_error": last["shock_radius_relative_error"],
-        "peak_density_kg_m3": last["peak_density_kg_m3"],
-        "exact_peak_density_kg_m3": last["exact_peak_density_kg_m3"],
-        "peak_density_over_exact": last["peak_density_over_exact"],
-        "energy_conservation": "see summary.json \"conservation\"",
-        "by_time": per_time,
-    }))
+        dimension: case.dimension(),
+        gamma: exact.gamma(),
+        xi0: exact.xi0(),
+        blast_energy_j: e,
+        initial_internal_energy_j: deposited,
+        initial_energy_over_blast_energy: deposited / e,
+        particles: case.particle_count(),
+        time_s: last.time_s,
+        l1_density: last.l1_density,
+        l1_radius_m: last.l1_radius_m,
+        shock_radius_m: last.shock_radius_m,
+        exact_shock_radius_m: last.exact_shock_radius_m,
+        shock_radius_relative_error: last.shock_radius_relative_error,
+        peak_density_kg_m3: last.peak_density_kg_m3,
+        exact_peak_density_kg_m3: last.exact_peak_density_kg_m3,
+        peak_density_over_exact: last.peak_density_over_exact,
+        energy_conservation: "see summary.json \"conservation\"".to_string(),
+        by_time: per_time,
+    })
 }

@@ -23,7 +23,7 @@ use super::noh::outermost_crossing;
 use super::profiles::read_profile;
 use crate::case::Case;
 use crate::checkpoint::RunRecord;
-use serde_json::{json, Value};
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 use undex_core::reference::riemann_general::{solve_riemann, Side};
 
@@ -53,7 +53,29 @@ pub fn exact_state(case: &Case) -> Result<(f64, f64, f64, f64), String> {
     Ok((right.pressure(), s.pressure, s.right_density, speed))
 }
 
-pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, String> {
+/// The key numbers of a shock-on-a-wall run (the last profile against the exact state).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct KeyNumbers {
+    pub reference: String,
+    pub time_s: f64,
+    pub particles: usize,
+    pub wall_speed_m_s: f64,
+    pub post_shock_pressure_exact_pa: f64,
+    pub post_shock_density_exact_kg_m3: f64,
+    pub shock_speed_exact_m_s: f64,
+    pub shock_position_m: f64,
+    pub shock_position_exact_m: f64,
+    pub shock_position_error: f64,
+    pub plateau_pressure_pa: f64,
+    pub plateau_pressure_error: f64,
+    pub overshoot: f64,
+    pub post_shock_oscillation: f64,
+    pub front_width_m: f64,
+    pub front_width_smoothing_lengths: f64,
+    pub front_width_particles: f64,
+}
+
+pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<KeyNumbers, String> {
     let (p0, p_star, rho_star, speed) = exact_state(case)?;
     let x_wall = case.line()?.bounds.min[0];
     let (t, path) = record.profiles.last().ok_or("no profiles were written")?;
@@ -78,23 +100,23 @@ pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, Str
     let k = prof.x.partition_point(|&x| x < front).min(prof.x.len() - 1);
     let h = prof.smoothing_length[k];
     let spacing = if k + 1 < prof.x.len() { prof.x[k + 1] - prof.x[k] } else { prof.x[k] - prof.x[k - 1] };
-    Ok(json!({
-        "reference": "exact Riemann solution of the material against its mirror image (general EOS)",
-        "time_s": t,
-        "particles": prof.x.len(),
-        "wall_speed_m_s": -case.spec.regions[0].velocity_x(),
-        "post_shock_pressure_exact_pa": p_star,
-        "post_shock_density_exact_kg_m3": rho_star,
-        "shock_speed_exact_m_s": speed,
-        "shock_position_m": front,
-        "shock_position_exact_m": x_wall + travel,
-        "shock_position_error": (front - x_wall - travel) / travel,
-        "plateau_pressure_pa": median,
-        "plateau_pressure_error": (median - p_star) / p_star,
-        "overshoot": peak / p_star - 1.0,
-        "post_shock_oscillation": (hi - lo) / (2.0 * p_star),
-        "front_width_m": width,
-        "front_width_smoothing_lengths": width / h,
-        "front_width_particles": width / spacing,
-    }))
+    Ok(KeyNumbers {
+        reference: "exact Riemann solution of the material against its mirror image (general EOS)".to_string(),
+        time_s: *t,
+        particles: prof.x.len(),
+        wall_speed_m_s: -case.spec.regions[0].velocity_x(),
+        post_shock_pressure_exact_pa: p_star,
+        post_shock_density_exact_kg_m3: rho_star,
+        shock_speed_exact_m_s: speed,
+        shock_position_m: front,
+        shock_position_exact_m: x_wall + travel,
+        shock_position_error: (front - x_wall - travel) / travel,
+        plateau_pressure_pa: median,
+        plateau_pressure_error: (median - p_star) / p_star,
+        overshoot: peak / p_star - 1.0,
+        post_shock_oscillation: (hi - lo) / (2.0 * p_star),
+        front_width_m: width,
+        front_width_smoothing_lengths: width / h,
+        front_width_particles: width / spacing,
+    })
 }

@@ -18,10 +18,11 @@
 //! compared; after that the slab is no longer a CJ detonation, and the analysis says so.
 
 use super::profiles::{read_profile, Profile};
+use super::underwater::opt;
 use crate::case::schema::DetonationKind;
 use crate::case::Case;
 use crate::checkpoint::RunRecord;
-use serde_json::{json, Value};
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 use undex_core::boundary::Boundary;
 use undex_core::detonation::{Detonation, Initiation};
@@ -110,7 +111,86 @@ fn density_integral(p: &Profile, material: &str) -> f64 {
     s
 }
 
-pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, String> {
+/// The key numbers of a slab detonation, by detonation model (summary.json "model").
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(tag = "model", rename_all = "lowercase")]
+pub enum KeyNumbers {
+    Artificial(Artificial),
+    Real(Real),
+}
+
+/// The artificial model: the charge's initial state against the JWL at (ρ0, E0).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Artificial {
+    pub reference: String,
+    pub initial_pressure_expected_pa: f64,
+    pub initial_pressure_min_pa: Option<f64>,
+    pub initial_pressure_max_pa: Option<f64>,
+    pub initial_max_speed_m_s: f64,
+    pub mass: MassCheck,
+}
+
+/// The real model: the front against the CJ detonation and its Taylor wave.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Real {
+    pub burn: String,
+    pub reference: String,
+    pub front_exit_time_s: f64,
+    pub times_after_exit_not_compared: usize,
+    pub note: Option<String>,
+    pub particles_in_charge: usize,
+    pub spacing_m: f64,
+    pub cj: Cj,
+    pub front_tolerance_m: f64,
+    pub fronts: Vec<Front>,
+    pub final_time_s: f64,
+    pub final_peak_over_cj: Option<f64>,
+    /// With a rigid wall at the initiation end only.
+    pub plateau: Option<Plateau>,
+    pub l1_relative_pressure_error: Option<f64>,
+    pub mass: MassCheck,
+}
+
+/// ∫ρ dx over the charge against ρ0 L.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct MassCheck {
+    pub reference: String,
+    pub initial_kg_m2: f64,
+    pub final_kg_m2: f64,
+    pub relative_error: f64,
+}
+
+/// The Chapman–Jouguet state of the JWL set.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Cj {
+    pub pressure_pa: f64,
+    pub detonation_velocity_m_s: f64,
+    pub density_kg_m3: f64,
+    pub particle_velocity_m_s: f64,
+}
+
+/// The detonation front in one profile.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Front {
+    pub time_s: f64,
+    pub front_m: f64,
+    pub expected_front_m: f64,
+    pub front_error_m: f64,
+    pub peak_pressure_pa: f64,
+    pub peak_over_cj: f64,
+}
+
+/// The stagnant region behind the Taylor wave, SPH mean against exact.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Plateau {
+    pub exact_pressure_pa: f64,
+    pub exact_density_kg_m3: f64,
+    pub exact_edge_m: f64,
+    pub sph_mean_pressure_pa: f64,
+    pub relative_error: f64,
+}
+
+pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<KeyNumbers, String> {
     let (jwl, ex) = explosive(case)?;
     let he = case.materials.iter().find(|m| m.explosive.is_some()).map(|m| m.name.clone()).unwrap_or_default();
     let region = case.spec.regions.iter().find(|r| r.material == he).ok_or("no explosive region")?;
@@ -124,25 +204,24 @@ pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, Str
     let n = first.material.iter().filter(|m| **m == he).count();
     let spacing = length / n as f64;
     let h0 = case.scheme.h_factor * spacing;
-    let mass_check = json!({
-        "reference": "rho0 * L (mass conservation; the seed's 'equal shaded areas' of Fig. 2)",
-        "initial_kg_m2": ex.density * length,
-        "final_kg_m2": density_integral(last, &he),
-        "relative_error": (density_integral(last, &he) - ex.density * length) / (ex.density * length),
-    });
+    let mass_check = MassCheck {
+        reference: "rho0 * L (mass conservation; the seed's 'equal shaded areas' of Fig. 2)".to_string(),
+        initial_kg_m2: ex.density * length,
+        final_kg_m2: density_integral(last, &he),
+        relative_error: (density_integral(last, &he) - ex.density * length) / (ex.density * length),
+    };
     if model == DetonationKind::Artificial {
         let p0 = first.pressure.iter().zip(&first.material).filter(|(_, m)| **m == he).map(|(p, _)| *p);
         let (pmin, pmax) = p0.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p), b.max(p)));
         let vmax = first.velocity.iter().map(|v| v.abs()).fold(0.0, f64::max);
         use undex_core::eos::EquationOfState;
-        return Ok(json!({
-            "model": "artificial",
-            "reference": "JWL at rho/rho0 = 1, E = E0 (seed: 8.3759e9 Pa)",
-            "initial_pressure_expected_pa": jwl.pressure(ex.density, ex.specific_energy),
-            "initial_pressure_min_pa": pmin,
-            "initial_pressure_max_pa": pmax,
-            "initial_max_speed_m_s": vmax,
-            "mass": mass_check,
+        return Ok(KeyNumbers::Artificial(Artificial {
+            reference: "JWL at rho/rho0 = 1, E = E0 (seed: 8.3759e9 Pa)".to_string(),
+            initial_pressure_expected_pa: jwl.pressure(ex.density, ex.specific_energy),
+            initial_pressure_min_pa: opt(Some(pmin)),
+            initial_pressure_max_pa: opt(Some(pmax)),
+            initial_max_speed_m_s: vmax,
+            mass: mass_check,
         }));
     }
     let x_init = initiation_position(case).ok_or("no initiation plane")?;
@@ -167,14 +246,14 @@ pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, Str
         }
         let (xf, peak) = front(p, &he).ok_or_else(|| format!("no detonation front at t = {} s", p.time))?;
         let expected = x0 + d * p.time;
-        fronts.push(json!({
-            "time_s": p.time,
-            "front_m": xf,
-            "expected_front_m": expected,
-            "front_error_m": xf - expected,
-            "peak_pressure_pa": peak,
-            "peak_over_cj": peak / cj.pressure,
-        }));
+        fronts.push(Front {
+            time_s: p.time,
+            front_m: xf,
+            expected_front_m: expected,
+            front_error_m: xf - expected,
+            peak_pressure_pa: peak,
+            peak_over_cj: peak / cj.pressure,
+        });
     }
     let t = last.time;
     // Plateau (rigid wall only): mean pressure over the inner 80 % of the stagnant region.
@@ -189,15 +268,15 @@ pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, Str
                 .map(|(_, &p)| p)
                 .collect();
             let plateau_sph = inner.iter().sum::<f64>() / inner.len().max(1) as f64;
-            json!({
-                "exact_pressure_pa": plateau.pressure,
-                "exact_density_kg_m3": plateau.density,
-                "exact_edge_m": x0 + x_edge,
-                "sph_mean_pressure_pa": plateau_sph,
-                "relative_error": (plateau_sph - plateau.pressure) / plateau.pressure,
+            Some(Plateau {
+                exact_pressure_pa: plateau.pressure,
+                exact_density_kg_m3: plateau.density,
+                exact_edge_m: x0 + x_edge,
+                sph_mean_pressure_pa: plateau_sph,
+                relative_error: (plateau_sph - plateau.pressure) / plateau.pressure,
             })
         }
-        _ => Value::Null,
+        _ => None,
     };
     let (mut num, mut den) = (0.0, 0.0);
     for (i, &x) in last.x.iter().enumerate() {
@@ -208,31 +287,39 @@ pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, Str
         num += (last.pressure[i] - pe).abs();
         den += pe.abs();
     }
-    Ok(json!({
-        "model": "real",
-        "burn": format!("{:?}", case.spec.detonation.as_ref().map(|d| d.burn)).to_lowercase(),
-        "reference": match end {
-            TaylorEnd::RigidWall => "exact planar CJ detonation with its Taylor wave (rigid wall at the initiation end)",
-            TaylorEnd::FreeEnd => "exact planar CJ detonation with its Taylor wave (free initiation end: no stagnant plateau)",
+    Ok(KeyNumbers::Real(Real {
+        burn: format!("{:?}", case.spec.detonation.as_ref().map(|d| d.burn)).to_lowercase(),
+        reference: match end {
+            TaylorEnd::RigidWall => {
+                "exact planar CJ detonation with its Taylor wave (rigid wall at the initiation end)"
+            }
+            TaylorEnd::FreeEnd => {
+                "exact planar CJ detonation with its Taylor wave (free initiation end: no stagnant plateau)"
+            }
+        }
+        .to_string(),
+        front_exit_time_s: exit_time,
+        times_after_exit_not_compared: profiles.len() - compared.len(),
+        note: (compared.len() < profiles.len()).then(|| {
+            format!(
+                "the front left the charge at t = L/D = {exit_time:e} s: the {} later output times are not compared",
+                profiles.len() - compared.len()
+            )
+        }),
+        particles_in_charge: n,
+        spacing_m: spacing,
+        cj: Cj {
+            pressure_pa: cj.pressure,
+            detonation_velocity_m_s: cj.detonation_velocity,
+            density_kg_m3: cj.density,
+            particle_velocity_m_s: cj.particle_velocity,
         },
-        "front_exit_time_s": exit_time,
-        "times_after_exit_not_compared": profiles.len() - compared.len(),
-        "note": (compared.len() < profiles.len()).then(|| format!(
-            "the front left the charge at t = L/D = {exit_time:e} s: the {} later output times are not compared",
-            profiles.len() - compared.len()
-        )),
-        "particles_in_charge": n,
-        "spacing_m": spacing,
-        "cj": {
-            "pressure_pa": cj.pressure, "detonation_velocity_m_s": cj.detonation_velocity,
-            "density_kg_m3": cj.density, "particle_velocity_m_s": cj.particle_velocity,
-        },
-        "front_tolerance_m": tolerance,
-        "fronts": fronts,
-        "final_time_s": t,
-        "final_peak_over_cj": fronts.last().and_then(|f| f["peak_over_cj"].as_f64()),
-        "plateau": plateau,
-        "l1_relative_pressure_error": num / den,
-        "mass": mass_check,
+        front_tolerance_m: tolerance,
+        final_peak_over_cj: opt(fronts.last().map(|f| f.peak_over_cj)),
+        fronts,
+        final_time_s: t,
+        plateau,
+        l1_relative_pressure_error: opt(Some(num / den)),
+        mass: mass_check,
     }))
 }

@@ -12,7 +12,7 @@ use super::profiles::{read_profile, Profile};
 use crate::case::schema::{RegionSpec, ShapeKind};
 use crate::case::Case;
 use crate::checkpoint::RunRecord;
-use serde_json::{json, Value};
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 use undex_core::eos::Eos;
 use undex_core::reference::riemann_ideal_gas::{GasState, IdealGasRiemann};
@@ -117,13 +117,39 @@ pub fn l1_density(p: &Profile, exact: &IdealGasRiemann, x0: f64) -> f64 {
     sum / p.x.len() as f64
 }
 
-pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, String> {
+/// The key numbers of a Sod shock tube run.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct KeyNumbers {
+    pub reference: String,
+    pub particles: usize,
+    pub time_s: f64,
+    pub l1_density: f64,
+    pub l1_density_by_time: Vec<L1AtTime>,
+    pub star_pressure_exact_pa: f64,
+    pub star_velocity_exact_m_s: f64,
+    pub star_region_m: [f64; 2],
+    pub max_relative_pressure_deviation_in_star_region: f64,
+    /// 2D/3D only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dimension: Option<usize>,
+    /// 2D/3D only: "x", "y" or "z".
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tube_axis: Option<String>,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct L1AtTime {
+    pub time_s: f64,
+    pub l1_density: f64,
+}
+
+pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<KeyNumbers, String> {
     let (exact, x0) = exact_solution(case)?;
     let axis = tube_axis(case)?;
     let mut per_time = Vec::new();
     for (t, path) in &record.profiles {
         let p = along(read_profile(&dir.join(path), *t)?, axis);
-        per_time.push(json!({ "time_s": t, "l1_density": l1_density(&p, &exact, x0) }));
+        per_time.push(L1AtTime { time_s: *t, l1_density: l1_density(&p, &exact, x0) });
     }
     let (t_end, last) = record.profiles.last().ok_or("no profiles were written")?;
     let p = along(read_profile(&dir.join(last), *t_end)?, axis);
@@ -138,22 +164,20 @@ pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, Str
             max_dev = max_dev.max((pr - star_p).abs() / star_p);
         }
     }
-    let mut v = json!({
-        "reference": "exact Riemann solution (Toro, ch. 4)",
-        "particles": p.x.len(),
-        "time_s": t_end,
-        "l1_density": l1,
-        "l1_density_by_time": per_time,
-        "star_pressure_exact_pa": star_p,
-        "star_velocity_exact_m_s": exact.star_velocity(),
-        "star_region_m": [lo, hi],
-        "max_relative_pressure_deviation_in_star_region": max_dev,
-    });
-    if case.dimension() > 1 {
-        v["dimension"] = json!(case.dimension());
-        v["tube_axis"] = json!(["x", "y", "z"][axis]);
-    }
-    Ok(v)
+    let multi_d = case.dimension() > 1;
+    Ok(KeyNumbers {
+        reference: "exact Riemann solution (Toro, ch. 4)".to_string(),
+        particles: p.x.len(),
+        time_s: *t_end,
+        l1_density: l1,
+        l1_density_by_time: per_time,
+        star_pressure_exact_pa: star_p,
+        star_velocity_exact_m_s: exact.star_velocity(),
+        star_region_m: [lo, hi],
+        max_relative_pressure_deviation_in_star_region: max_dev,
+        dimension: multi_d.then(|| case.dimension()),
+        tube_axis: multi_d.then(|| ["x", "y", "z"][axis].to_string()),
+    })
 }
 
 /// Interval between the rarefaction tail (or left shock) and the right shock at t,

@@ -8,7 +8,7 @@
 use crate::case::schema::{DetonationKind, GeometryKind};
 use crate::case::Case;
 use crate::checkpoint::RunRecord;
-use serde_json::{json, Value};
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 use undex_core::eos::{Eos, EquationOfState};
 use undex_core::gauge_analysis::analyse_pulse;
@@ -50,15 +50,83 @@ pub fn interface_riemann(case: &Case) -> Result<undex_core::reference::riemann_g
     solve_riemann(&left, &right)
 }
 
-/// A number for summary.json: null where missing or not finite.
-pub(super) fn opt(v: Option<f64>) -> Value {
-    match v {
-        Some(x) if x.is_finite() => json!(x),
-        _ => Value::Null,
-    }
+/// A number for summary.json: `None` (null) where missing or not finite.
+pub(super) fn opt(v: Option<f64>) -> Option<f64> {
+    v.filter(|x| x.is_finite())
 }
 
-pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, String> {
+/// The key numbers of an underwater run (summary.json "key_numbers").
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct KeyNumbers {
+    pub model: String,
+    pub reference: String,
+    pub charge_size_m: f64,
+    /// `None` unless the charge is a sphere.
+    pub charge_mass_kg: Option<f64>,
+    pub water_density_kg_m3: f64,
+    pub water_sound_speed_m_s: f64,
+    pub ambient_pressure_pa: f64,
+    pub gauges: Vec<GaugePulse>,
+    /// The artificial model only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub interface_riemann: Option<InterfaceRiemann>,
+}
+
+/// The pulse at one gauge (its numbers `None` where the pulse did not reach it).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct GaugePulse {
+    pub name: String,
+    pub position_m: f64,
+    pub r_over_a: f64,
+    pub peak_pressure_pa: Option<f64>,
+    pub peak_time_s: Option<f64>,
+    pub arrival_time_s: Option<f64>,
+    pub decay_time_s: Option<f64>,
+    pub impulse_pa_s: Option<f64>,
+    pub energy_flux_j_m2: Option<f64>,
+    pub window_end_s: Option<f64>,
+    pub window_truncated: Option<bool>,
+    pub reached: bool,
+    /// With a spherical charge of known mass.
+    #[serde(flatten)]
+    pub similitude: Option<Similitude>,
+}
+
+/// A gauge against the empirical laws of a spherical TNT charge.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Similitude {
+    pub penney_dasgupta_peak_pa: Option<f64>,
+    pub cole_valid: bool,
+    /// Inside Cole's range, where the pulse arrived.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cole: Option<ColePulse>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub peak_over_penney_dasgupta: Option<f64>,
+}
+
+/// Cole's similitude at a gauge, and the measured peak's deviation from it.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct ColePulse {
+    pub peak_pressure_pa: f64,
+    pub decay_time_s: f64,
+    pub impulse_pa_s: f64,
+    pub energy_flux_j_m2: f64,
+    pub peak_deviation: f64,
+}
+
+/// The first water shock against the exact Riemann problem at the interface.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct InterfaceRiemann {
+    pub reference: String,
+    pub contact_pressure_pa: f64,
+    pub contact_velocity_m_s: f64,
+    pub water_shock_speed_m_s: Option<f64>,
+    pub gauge: Option<String>,
+    pub first_water_shock_pressure_pa: Option<f64>,
+    pub relative_error: Option<f64>,
+}
+
+pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<KeyNumbers, String> {
     let _ = dir;
     let (rho_w, c_w, _) = water_impedance(case)?;
     let (a, w) = charge(case)?;
@@ -75,53 +143,54 @@ pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, Str
         let over: Vec<f64> = record.gauge_pressure[k].iter().map(|p| p - p_inf).collect();
         let pulse = analyse_pulse(&record.gauge_time, &over, rho_w, c_w)
             .filter(|p| p.peak_pressure > 0.0 && p.peak_time < 0.98 * t_end);
-        let mut entry = json!({
-            "name": g.name,
-            "position_m": g.position[0],
-            "r_over_a": r_over_a,
-            "peak_pressure_pa": opt(pulse.map(|p| p.peak_pressure)),
-            "peak_time_s": opt(pulse.map(|p| p.peak_time)),
-            "arrival_time_s": opt(pulse.map(|p| p.arrival_time)),
-            "decay_time_s": opt(pulse.and_then(|p| p.decay_time)),
-            "impulse_pa_s": opt(pulse.map(|p| p.impulse)),
-            "energy_flux_j_m2": opt(pulse.map(|p| p.energy_flux)),
-            "window_end_s": opt(pulse.map(|p| p.window_end)),
-            "window_truncated": pulse.map(|p| p.window_truncated),
-            "reached": pulse.is_some(),
-        });
-        if let Some(w) = w {
+        let similitude = w.map(|w| {
             let c = cole(w, g.position[0]);
             let valid = cole_validity(w, g.position[0]);
             let pd = penney_dasgupta_peak_pressure(w, g.position[0]);
-            entry["penney_dasgupta_peak_pa"] = opt(pd);
-            entry["cole_valid"] = json!(valid);
-            if valid {
-                if let (Some(c), Some(p)) = (c, pulse) {
-                    entry["cole"] = json!({
-                        "peak_pressure_pa": c.peak_pressure,
-                        "decay_time_s": c.decay_time,
-                        "impulse_pa_s": c.impulse,
-                        "energy_flux_j_m2": c.energy_flux_density,
-                        "peak_deviation": (p.peak_pressure - c.peak_pressure) / c.peak_pressure,
-                    });
-                }
+            Similitude {
+                penney_dasgupta_peak_pa: opt(pd),
+                cole_valid: valid,
+                cole: match (c, pulse) {
+                    (Some(c), Some(p)) if valid => Some(ColePulse {
+                        peak_pressure_pa: c.peak_pressure,
+                        decay_time_s: c.decay_time,
+                        impulse_pa_s: c.impulse,
+                        energy_flux_j_m2: c.energy_flux_density,
+                        peak_deviation: (p.peak_pressure - c.peak_pressure) / c.peak_pressure,
+                    }),
+                    _ => None,
+                },
+                peak_over_penney_dasgupta: pd.zip(pulse).map(|(pd, p)| p.peak_pressure / pd),
             }
-            if let (Some(pd), Some(p)) = (pd, pulse) {
-                entry["peak_over_penney_dasgupta"] = json!(p.peak_pressure / pd);
-            }
-        }
-        gauges.push(entry);
+        });
+        gauges.push(GaugePulse {
+            name: g.name.clone(),
+            position_m: g.position[0],
+            r_over_a,
+            peak_pressure_pa: opt(pulse.map(|p| p.peak_pressure)),
+            peak_time_s: opt(pulse.map(|p| p.peak_time)),
+            arrival_time_s: opt(pulse.map(|p| p.arrival_time)),
+            decay_time_s: opt(pulse.and_then(|p| p.decay_time)),
+            impulse_pa_s: opt(pulse.map(|p| p.impulse)),
+            energy_flux_j_m2: opt(pulse.map(|p| p.energy_flux)),
+            window_end_s: opt(pulse.map(|p| p.window_end)),
+            window_truncated: pulse.map(|p| p.window_truncated),
+            reached: pulse.is_some(),
+            similitude,
+        });
     }
-    let mut out = json!({
-        "model": format!("{model:?}").to_lowercase(),
-        "reference": "pulse definitions of Cole (1948); Cole's similitude and Penney-Dasgupta for spherical TNT",
-        "charge_size_m": a,
-        "charge_mass_kg": w,
-        "water_density_kg_m3": rho_w,
-        "water_sound_speed_m_s": c_w,
-        "ambient_pressure_pa": p_inf,
-        "gauges": gauges,
-    });
+    let mut out = KeyNumbers {
+        model: format!("{model:?}").to_lowercase(),
+        reference: "pulse definitions of Cole (1948); Cole's similitude and Penney-Dasgupta for spherical TNT"
+            .to_string(),
+        charge_size_m: a,
+        charge_mass_kg: w,
+        water_density_kg_m3: rho_w,
+        water_sound_speed_m_s: c_w,
+        ambient_pressure_pa: p_inf,
+        gauges,
+        interface_riemann: None,
+    };
     if model == DetonationKind::Artificial {
         let rs = interface_riemann(case)?;
         // First water shock: at the first gauge at least 0.2 a into the water, the peak
@@ -147,14 +216,14 @@ pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, Str
                 .fold(f64::NEG_INFINITY, f64::max);
             Some(peak)
         });
-        out["interface_riemann"] = json!({
-            "reference": "exact Riemann problem: products at rest at (rho0, E0) against water at rest",
-            "contact_pressure_pa": rs.pressure,
-            "contact_velocity_m_s": rs.velocity,
-            "water_shock_speed_m_s": rs.right_shock_speed,
-            "gauge": first.map(|(_, g)| g.name.clone()),
-            "first_water_shock_pressure_pa": opt(measured),
-            "relative_error": opt(measured.map(|m| (m - rs.pressure) / rs.pressure)),
+        out.interface_riemann = Some(InterfaceRiemann {
+            reference: "exact Riemann problem: products at rest at (rho0, E0) against water at rest".to_string(),
+            contact_pressure_pa: rs.pressure,
+            contact_velocity_m_s: rs.velocity,
+            water_shock_speed_m_s: rs.right_shock_speed,
+            gauge: first.map(|(_, g)| g.name.clone()),
+            first_water_shock_pressure_pa: opt(measured),
+            relative_error: opt(measured.map(|m| (m - rs.pressure) / rs.pressure)),
         });
     }
     Ok(out)

@@ -12,11 +12,35 @@
 
 use crate::case::Case;
 use crate::checkpoint::RunRecord;
-use serde_json::{json, Value};
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 use undex_core::reference::shock_reflection::normal_reflection;
 
-pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, String> {
+/// The key numbers of a wall-reflection run: the wall's peak against the normal
+/// reflection of the free-field peak.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct KeyNumbers {
+    pub reference: String,
+    pub water: String,
+    pub incident_gauge: GaugePeak,
+    pub wall_gauge: GaugePeak,
+    pub reflected_pressure_pa: f64,
+    pub reflection_factor_reference: f64,
+    pub reflection_factor_measured: f64,
+    pub acoustic_reflected_pressure_pa: f64,
+    pub relative_error: f64,
+}
+
+/// A gauge's peak and when it came.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct GaugePeak {
+    pub name: String,
+    pub position_m: Vec<f64>,
+    pub peak_pressure_pa: f64,
+    pub peak_time_s: f64,
+}
+
+pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<KeyNumbers, String> {
     let _ = dir;
     let spec = case.spec.analysis.as_ref().ok_or("no [analysis]")?;
     let gauge = |name: &Option<String>| -> Result<(usize, f64, f64), String> {
@@ -37,16 +61,21 @@ pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Value, Str
         .ok_or("the case has no water")?;
     let (name, eos, rho0) = water;
     let r = normal_reflection(&eos, rho0, 0.0, incident)?;
-    let position = |k: usize| json!(case.gauges[k].position);
-    Ok(json!({
-        "reference": "normal reflection from a rigid wall of a plane shock of the free-field peak pressure (Rankine-Hugoniot, exact Riemann solver)",
-        "water": name,
-        "incident_gauge": { "name": case.gauges[ki].name, "position_m": position(ki), "peak_pressure_pa": incident, "peak_time_s": incident_t },
-        "wall_gauge": { "name": case.gauges[kw].name, "position_m": position(kw), "peak_pressure_pa": wall, "peak_time_s": wall_t },
-        "reflected_pressure_pa": r.reflected_pressure,
-        "reflection_factor_reference": r.factor(),
-        "reflection_factor_measured": wall / incident,
-        "acoustic_reflected_pressure_pa": 2.0 * incident,
-        "relative_error": (wall - r.reflected_pressure) / r.reflected_pressure,
-    }))
+    let peak = |k: usize, peak_pressure_pa: f64, peak_time_s: f64| GaugePeak {
+        name: case.gauges[k].name.clone(),
+        position_m: case.gauges[k].position.clone(),
+        peak_pressure_pa,
+        peak_time_s,
+    };
+    Ok(KeyNumbers {
+        reference: "normal reflection from a rigid wall of a plane shock of the free-field peak pressure (Rankine-Hugoniot, exact Riemann solver)".to_string(),
+        water: name,
+        incident_gauge: peak(ki, incident, incident_t),
+        wall_gauge: peak(kw, wall, wall_t),
+        reflected_pressure_pa: r.reflected_pressure,
+        reflection_factor_reference: r.factor(),
+        reflection_factor_measured: wall / incident,
+        acoustic_reflected_pressure_pa: 2.0 * incident,
+        relative_error: (wall - r.reflected_pressure) / r.reflected_pressure,
+    })
 }

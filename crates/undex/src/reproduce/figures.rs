@@ -2,7 +2,7 @@
 //! as PNG and as SVG.
 
 use super::claims::ratios;
-use super::{find, key, Done};
+use super::{find, real_slab, water, Done};
 use crate::analysis::profiles::{read_profile, Profile};
 use crate::figure_units;
 use crate::plot::{categorical_color, sequential_color, Figure, Panel, Series};
@@ -17,12 +17,7 @@ const PAPER_CJ_PRESSURE: f64 = 2.1e10;
 const PAPER_ARTIFICIAL_PRESSURE: f64 = 8.3759e9;
 
 fn profiles(d: &Done) -> Result<Vec<Profile>, String> {
-    d.outcome.summary["profiles"]
-        .as_array()
-        .ok_or("no profiles")?
-        .iter()
-        .map(|p| read_profile(&d.dir.join(p["path"].as_str().unwrap_or("")), p["time_s"].as_f64().unwrap_or(0.0)))
-        .collect()
+    d.outcome.summary.profiles.iter().map(|p| read_profile(&d.dir.join(&p.path), p.time_s)).collect()
 }
 
 fn hline(label: &str, y: f64, x0: f64, x1: f64) -> Series {
@@ -45,10 +40,8 @@ fn gauge_history(d: &Done, name: &str) -> Result<Vec<(f64, f64)>, String> {
 }
 
 fn peaks(d: &Done) -> Vec<(f64, f64)> {
-    key(d)["gauges"]
-        .as_array()
-        .map(|a| a.iter().filter_map(|g| Some((g["r_over_a"].as_f64()?, g["peak_pressure_pa"].as_f64()?))).collect())
-        .unwrap_or_default()
+    let gauges = water(d).map(|k| k.gauges).unwrap_or_default();
+    gauges.iter().filter_map(|g| Some((g.r_over_a, g.peak_pressure_pa?))).collect()
 }
 
 /// One figure as written: its name, its PNG and SVG (paths relative to the output
@@ -89,7 +82,8 @@ pub fn draw(dir: &Path, done: &[Done]) -> Result<Vec<Drawn>, String> {
             p
         };
         let gpa = figure_units::pressure(PAPER_CJ_PRESSURE);
-        let particles = &key(real)["particles_in_charge"];
+        let key = real_slab(real);
+        let particles = key.as_ref().map_or("null".to_string(), |k| k.particles_in_charge.to_string());
         // A horizontal reference line at pressure p [Pa], labelled with its value in GPa.
         let pressure_line =
             |name: &str, p: f64| hline(&format!("{name} {} GPa", figure_units::number(gpa.of(p))), gpa.of(p), 0.0, x1);
@@ -108,7 +102,7 @@ pub fn draw(dir: &Path, done: &[Done]) -> Result<Vec<Drawn>, String> {
                 ),
         );
         save("fig1_pressure", "Fig. 1: pressure along the slab at 1, 2, …, 14 µs (real model); dashed: C-J pressure; dotted: the artificial model's pressure.", fig1)?;
-        let rho0 = key(real)["mass"]["initial_kg_m2"].as_f64().unwrap_or(0.0) / x1.max(1e-30);
+        let rho0 = key.as_ref().map_or(0.0, |k| k.mass.initial_kg_m2) / x1.max(1e-30);
         let fig2 = Figure::new("Fig. 2: density along the TNT slab, real detonation model", 1400, 800).with_panel(
             panel("density [kg/m³]".into(), 1.0, |p| &p.density).with_series(
                 hline("artificial model (rho0)", rho0, 0.0, x1).dotted().color(crate::plot::Rgb(200, 0, 0)),
@@ -136,7 +130,7 @@ pub fn draw(dir: &Path, done: &[Done]) -> Result<Vec<Drawn>, String> {
                 .first()
                 .and_then(|(d, _)| profiles(d).ok())
                 .and_then(|p| p.into_iter().rev().find(|p| (p.time - last.time).abs() < 1e-9));
-            let n_seed = &key(real)["particles_in_charge"];
+            let n_seed = &particles;
             let panel = |y: String,
                          scale: f64,
                          pick: fn(&Profile) -> &Vec<f64>,
@@ -218,8 +212,8 @@ pub fn draw(dir: &Path, done: &[Done]) -> Result<Vec<Drawn>, String> {
     }
     // Fig. 6: sphere, log-log with Penney-Dasgupta and Cole.
     if let (Some(r), Some(a)) = (find(done, "sphere", "real"), find(done, "sphere", "artificial")) {
-        let k = key(r);
-        let (ca, w) = (k["charge_size_m"].as_f64().unwrap_or(1.0), k["charge_mass_kg"].as_f64().unwrap_or(137.0));
+        let k = water(r);
+        let (ca, w) = (k.as_ref().map_or(1.0, |k| k.charge_size_m), k.and_then(|k| k.charge_mass_kg).unwrap_or(137.0));
         let ras: Vec<f64> = (0..=200).map(|i| 10f64.powf(2.0 * i as f64 / 200.0)).collect();
         let mpa = figure_units::pressure(1e6);
         let scaled = |v: Vec<(f64, f64)>| v.into_iter().map(|(q, p)| (q, mpa.of(p))).collect::<Vec<_>>();

@@ -21,7 +21,6 @@ use crate::output::dir::{Layout, OutputDir};
 use crate::run::{resume_case, run_case, RunOptions, RunOutcome, RunStatus};
 use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
 use plan::{plan, Plan};
-use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
@@ -169,7 +168,7 @@ pub fn command(
                     match plan {
                         Plan::Keep(summary) => Ok(RunOutcome {
                             status: RunStatus::Completed,
-                            summary,
+                            summary: *summary,
                             out_dir: dir.clone(),
                             problems: Vec::new(),
                         }),
@@ -245,22 +244,15 @@ pub fn command(
     }
 }
 
-fn print_screen_summary(summary: &Value, out: &Path) {
+fn print_screen_summary(summary: &report::StudySummary, out: &Path) {
     println!(
         "undex reproduce: Liu, Liu, Lam & Zong (2003), {} runs in {:.1} s",
-        summary["runs"].as_array().map(|a| a.len()).unwrap_or(0),
-        summary["run_time_s"].as_f64().unwrap_or(0.0)
+        summary.runs.len(),
+        summary.run_time_s
     );
-    if let Some(claims) = summary["claims"].as_array() {
-        println!("  the paper's claims:");
-        for c in claims {
-            println!(
-                "  [{}] {} — {}",
-                c["verdict"].as_str().unwrap_or("?"),
-                c["claim"].as_str().unwrap_or(""),
-                c["measured"].as_str().unwrap_or("")
-            );
-        }
+    println!("  the paper's claims:");
+    for c in &summary.claims {
+        println!("  [{}] {} — {}", c.verdict, c.claim, c.measured);
     }
     println!("  report: {}", out.join("report.md").display());
 }
@@ -286,6 +278,23 @@ pub(crate) fn variants<'a>(done: &'a [Done], of: &str, model: &str) -> Vec<(&'a 
         .collect()
 }
 
-pub(crate) fn key(d: &Done) -> &Value {
-    &d.outcome.summary["key_numbers"]
+/// The key numbers of an underwater run (`None`: none, or not those of that analysis).
+pub(crate) fn water(d: &Done) -> Option<crate::analysis::underwater::KeyNumbers> {
+    d.outcome.summary.key_numbers_as()
+}
+
+/// The key numbers of a real-model slab detonation.
+pub(crate) fn real_slab(d: &Done) -> Option<crate::analysis::slab::Real> {
+    match d.outcome.summary.key_numbers_as()? {
+        crate::analysis::slab::KeyNumbers::Real(k) => Some(k),
+        crate::analysis::slab::KeyNumbers::Artificial(_) => None,
+    }
+}
+
+/// The key numbers of an artificial-model slab detonation.
+pub(crate) fn artificial_slab(d: &Done) -> Option<crate::analysis::slab::Artificial> {
+    match d.outcome.summary.key_numbers_as()? {
+        crate::analysis::slab::KeyNumbers::Artificial(k) => Some(k),
+        crate::analysis::slab::KeyNumbers::Real(_) => None,
+    }
 }

@@ -5,13 +5,13 @@
 
 use crate::case::Case;
 use crate::checkpoint::{resumable, Checkpoint};
-use serde_json::Value;
+use crate::summary::{Status, Summary};
 use std::path::Path;
 
 /// The decision for one job directory.
 pub enum Plan {
     /// A completed run of this case by this undex, with its outputs: its summary.json.
-    Keep(Value),
+    Keep(Box<Summary>),
     /// An interrupted run of this case: its checkpoint.
     Resume(Box<Checkpoint>),
     /// Run from t = 0; why.
@@ -24,12 +24,10 @@ pub fn plan(dir: &Path, case: &Case) -> Plan {
         return Plan::Run("not run yet".to_string());
     }
     let summary_path = dir.join("summary.json");
-    let summary = std::fs::read(&summary_path).ok().and_then(|b| serde_json::from_slice::<Value>(&b).ok());
-    let status = summary.as_ref().and_then(|s| s["status"].as_str()).unwrap_or("");
-    if status == "completed" {
-        let summary = summary.expect("a status was read from it");
-        return match keepable(dir, case, &summary) {
-            Ok(()) => Plan::Keep(summary),
+    let summary = crate::summary::read(&summary_path).ok();
+    if let Some(summary) = summary.as_ref().filter(|s| s.status == Status::Completed) {
+        return match keepable(dir, case, summary) {
+            Ok(()) => Plan::Keep(Box::new(summary.clone())),
             Err(why) => Plan::Run(why),
         };
     }
@@ -42,16 +40,16 @@ pub fn plan(dir: &Path, case: &Case) -> Plan {
     }
     Plan::Run(match summary {
         None => format!("{}: missing or unreadable", summary_path.display()),
-        Some(_) => format!("the run is not completed (status \"{status}\") and has no checkpoint"),
+        Some(s) => format!("the run is not completed (status \"{}\") and has no checkpoint", s.status.name()),
     })
 }
 
 /// Why a completed run cannot stand for the job, if it cannot: another undex version,
 /// another case (its SHA-256 in summary.json provenance.case_sha256), or outputs that
 /// are not all there.
-fn keepable(dir: &Path, case: &Case, summary: &Value) -> Result<(), String> {
+fn keepable(dir: &Path, case: &Case, summary: &Summary) -> Result<(), String> {
     let summary_path = dir.join("summary.json");
-    let version = summary["undex_version"].as_str().unwrap_or("unknown");
+    let version = &summary.undex_version;
     if version != env!("CARGO_PKG_VERSION") {
         return Err(format!(
             "{}: written by undex {version}, this is undex {}",
@@ -59,7 +57,7 @@ fn keepable(dir: &Path, case: &Case, summary: &Value) -> Result<(), String> {
             env!("CARGO_PKG_VERSION")
         ));
     }
-    if summary["provenance"]["case_sha256"].as_str() != Some(&crate::provenance::sha256(&case.text)) {
+    if summary.provenance.case_sha256.as_deref() != Some(&crate::provenance::sha256(&case.text)) {
         return Err(format!(
             "{}: provenance.case_sha256 is not that of the study's case now (another --quick, or another undex)",
             summary_path.display()

@@ -1,15 +1,79 @@
 //! report.md and summary.json of `undex reproduce`.
 
-use super::claims::{agreement_distance, evaluate, ratios};
+use super::claims::{agreement_distance, evaluate, ratios, Checked};
 use super::study::Study;
-use super::{find, key, variants, Done};
+use super::{artificial_slab, find, real_slab, variants, water, Done};
 use crate::output::write_atomic;
-use serde_json::{json, Value};
+use crate::summary::{Conservation, Machine, Provenance, Status};
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
 use std::fmt::Write as _;
 use std::path::Path;
 
-fn g(v: &Value) -> String {
-    match v.as_f64() {
+/// summary.json of a study (its fields in alphabetical order, as it has always been written).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct StudySummary {
+    pub claims: Vec<Checked>,
+    pub figures: Vec<FigureEntry>,
+    pub machine: Machine,
+    pub paper: String,
+    pub provenance: Provenance,
+    pub quick: bool,
+    pub ratio_real_over_artificial: Ratios,
+    pub run_time_s: f64,
+    pub runs: Vec<RunEntry>,
+    pub study: StudyFile,
+    pub undex_version: String,
+    pub workers: usize,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct FigureEntry {
+    pub caption: String,
+    pub name: String,
+    pub path: String,
+    pub svg_path: String,
+}
+
+/// p_m(real)/p_m(artificial) against R/a, and from where on they agree within 5 %.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Ratios {
+    pub agreement_within_5_percent_beyond_r_over_a: Agreement,
+    pub slab_in_water: Vec<(f64, f64)>,
+    pub sphere: Vec<(f64, f64)>,
+    pub sphere_far_field: Vec<(f64, f64)>,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Agreement {
+    pub slab_in_water: Option<f64>,
+    pub sphere: Option<f64>,
+    pub sphere_far_field: Option<f64>,
+}
+
+/// One run of the study, with its key numbers (as in its own summary.json).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct RunEntry {
+    pub conservation: Option<Conservation>,
+    pub key_numbers: Option<Value>,
+    pub particle_steps_per_s: f64,
+    pub particles: usize,
+    pub run: String,
+    pub status: Status,
+    pub steps: u64,
+    pub summary: String,
+    pub wall_time_s: f64,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct StudyFile {
+    pub builtin: bool,
+    pub path: String,
+    pub sha256: String,
+}
+
+fn g(v: impl Into<Option<f64>>) -> String {
+    match v.into() {
         Some(x) if x != 0.0 && (x.abs() >= 1e5 || x.abs() < 1e-2) => format!("{x:.4e}"),
         Some(x) => format!("{x:.4}"),
         None => "—".into(),
@@ -17,18 +81,18 @@ fn g(v: &Value) -> String {
 }
 
 /// A value in `unit` (its factor in SI), 4 significant digits: "101.5", "14103", "—".
-fn in_unit(v: &Value, factor: f64) -> String {
-    v.as_f64().map(|x| crate::figure_units::number(x / factor)).unwrap_or("—".into())
+fn in_unit(v: impl Into<Option<f64>>, factor: f64) -> String {
+    v.into().map(|x| crate::figure_units::number(x / factor)).unwrap_or("—".into())
 }
 
 /// A text for a Markdown table cell: a `|` in it (as in |p/p_Cole − 1|) would end the cell.
-fn cell(v: &Value) -> String {
-    v.as_str().unwrap_or("").replace('|', "\\|")
+fn cell(v: &str) -> String {
+    v.replace('|', "\\|")
 }
 
 /// Yes/no for a flag, "—" where it was not measured (raw true/false/null read as code).
-fn yes_no(v: &Value) -> &'static str {
-    match v.as_bool() {
+fn yes_no(v: Option<bool>) -> &'static str {
+    match v {
         Some(true) => "yes",
         Some(false) => "no",
         None => "—",
@@ -47,29 +111,31 @@ fn pct(v: Option<f64>) -> String {
 
 /// Front peak, plateau and L1 rows of one real-model slab run, labelled with its set-up.
 fn slab_rows(w: &mut String, d: &Done, setup: &str) {
-    let k = key(d);
-    let n = &k["particles_in_charge"];
-    if let Some(f) = k["fronts"].as_array().and_then(|f| f.last()) {
+    let k = real_slab(d);
+    let k = k.as_ref();
+    if let Some((k, f)) = k.and_then(|k| Some((k, k.fronts.last()?))) {
         let _ = writeln!(
             w,
-            "| front peak pressure at {:.0} µs, {setup}, {n} particles [Pa] | {} | {} | {} | CJ state of the JWL set (Rayleigh line tangent to the Hugoniot) |",
-            f["time_s"].as_f64().unwrap_or(0.0) * 1e6,
-            g(&f["peak_pressure_pa"]),
-            g(&k["cj"]["pressure_pa"]),
-            pct(f["peak_over_cj"].as_f64().map(|q| q - 1.0))
+            "| front peak pressure at {:.0} µs, {setup}, {} particles [Pa] | {} | {} | {} | CJ state of the JWL set (Rayleigh line tangent to the Hugoniot) |",
+            f.time_s * 1e6,
+            k.particles_in_charge,
+            g(f.peak_pressure_pa),
+            g(k.cj.pressure_pa),
+            pct(Some(f.peak_over_cj - 1.0))
         );
     }
+    let plateau = k.and_then(|k| k.plateau.as_ref());
     let _ = writeln!(
         w,
         "| stagnant plateau pressure, {setup} [Pa] | {} | {} | {} | Taylor wave, rigid wall (x < 0.522 D t) |",
-        g(&k["plateau"]["sph_mean_pressure_pa"]),
-        g(&k["plateau"]["exact_pressure_pa"]),
-        pct(k["plateau"]["relative_error"].as_f64())
+        g(plateau.map(|p| p.sph_mean_pressure_pa)),
+        g(plateau.map(|p| p.exact_pressure_pa)),
+        pct(plateau.map(|p| p.relative_error))
     );
     let _ = writeln!(
         w,
         "| L1 relative pressure error over the slab, {setup} | {} | 0 | — | exact CJ detonation + Taylor wave |",
-        pct(k["l1_relative_pressure_error"].as_f64())
+        pct(k.and_then(|k| k.l1_relative_pressure_error))
     );
 }
 
@@ -220,8 +286,8 @@ fn methods(w: &mut String, done: &[Done]) {
 
 /// Why each claim that does not hold fails, one paragraph per claim, numbered as in the
 /// claims table, with the section of docs/validation.md that has the measurements.
-fn reasons(w: &mut String, claims: &[Value], quick: bool) {
-    let failed: Vec<(usize, &Value)> = claims.iter().enumerate().filter(|(_, c)| c["reason"].is_string()).collect();
+fn reasons(w: &mut String, claims: &[Checked], quick: bool) {
+    let failed: Vec<(usize, &Checked)> = claims.iter().enumerate().filter(|(_, c)| c.reason.is_some()).collect();
     if failed.is_empty() {
         return;
     }
@@ -239,9 +305,9 @@ fn reasons(w: &mut String, claims: &[Value], quick: bool) {
             w,
             "- **Claim {} — {}.** {} Details: `{}`.",
             k + 1,
-            c["verdict"].as_str().unwrap_or(""),
-            c["reason"].as_str().unwrap_or(""),
-            c["details"].as_str().unwrap_or("")
+            c.verdict,
+            c.reason.as_deref().unwrap_or(""),
+            c.details.as_deref().unwrap_or("")
         );
     }
 }
@@ -254,7 +320,7 @@ pub fn write(
     quick: bool,
     run_time: f64,
     workers: usize,
-) -> Result<Value, String> {
+) -> Result<StudySummary, String> {
     let figures = super::figures::draw(dir, done)?;
     let claims = evaluate(done, &study.claims);
     let mut md = String::new();
@@ -290,10 +356,10 @@ pub fn write(
             w,
             "| {} | {} | {} | {} | **{}** |",
             k + 1,
-            cell(&c["claim"]),
-            cell(&c["criterion"]),
-            cell(&c["measured"]),
-            cell(&c["verdict"])
+            cell(&c.claim),
+            cell(&c.criterion),
+            cell(&c.measured),
+            cell(&c.verdict)
         );
     }
     reasons(w, &claims, quick);
@@ -309,29 +375,31 @@ pub fn write(
         slab_rows(w, d, label);
     }
     if let Some(d) = find(done, "slab_detonation", "real") {
-        let k = key(d);
-        if let Some(f) = k["fronts"].as_array().and_then(|f| f.last()) {
+        let k = real_slab(d);
+        let k = k.as_ref();
+        if let Some((k, f)) = k.and_then(|k| Some((k, k.fronts.last()?))) {
             let _ = writeln!(
                 w,
                 "| front position at {:.0} µs [m] | {} | {} | {} m (tolerance {} m) | D·t, D = 6930 m/s |",
-                f["time_s"].as_f64().unwrap_or(0.0) * 1e6,
-                g(&f["front_m"]),
-                g(&f["expected_front_m"]),
-                g(&f["front_error_m"]),
-                g(&k["front_tolerance_m"])
+                f.time_s * 1e6,
+                g(f.front_m),
+                g(f.expected_front_m),
+                g(f.front_error_m),
+                g(k.front_tolerance_m)
             );
         }
+        let mass = k.map(|k| &k.mass);
         let _ = writeln!(
             w,
             "| slab mass ∫ρ dx [kg/m²] | {} | {} | {} | ρ0 L (paper: equal shaded areas of Fig. 2) |",
-            g(&k["mass"]["final_kg_m2"]),
-            g(&k["mass"]["initial_kg_m2"]),
-            pct(k["mass"]["relative_error"].as_f64())
+            g(mass.map(|m| m.final_kg_m2)),
+            g(mass.map(|m| m.initial_kg_m2)),
+            pct(mass.map(|m| m.relative_error))
         );
         let _ = writeln!(
             w,
             "| total energy change (incl. E0), real slab | {} | 0 | — | energy conservation |",
-            rel(d.outcome.summary["conservation"]["relative_energy_change"].as_f64())
+            rel(d.outcome.summary.conservation.as_ref().and_then(|c| c.relative_energy_change))
         );
     }
     // The paper's initial pressure of the artificial model: the study's claim has it.
@@ -339,18 +407,19 @@ pub fn write(
     if let Some((d, p0)) =
         initial.and_then(|c| Some((find(done, &c.job, c.model.as_deref().unwrap_or("artificial"))?, c.reference_pa?)))
     {
-        let k = key(d);
+        let p = artificial_slab(d).and_then(|k| k.initial_pressure_max_pa);
         let _ = writeln!(
             w,
             "| artificial model initial pressure [Pa] | {} | {} | {} | seed: JWL at ρ/ρ0 = 1 |",
-            g(&k["initial_pressure_max_pa"]),
+            g(p),
             super::claims::num(p0),
-            pct(k["initial_pressure_max_pa"].as_f64().map(|p| p / p0 - 1.0))
+            pct(p.map(|p| p / p0 - 1.0))
         );
     }
     if let Some(d) = find(done, "slab_in_water", "artificial") {
-        let k = &key(d)["interface_riemann"];
-        let _ = writeln!(w, "| first water shock pressure (slab, artificial, {}) [Pa] | {} | {} | {} | exact Riemann problem products/water |", k["gauge"].as_str().unwrap_or("?"), g(&k["first_water_shock_pressure_pa"]), g(&k["contact_pressure_pa"]), pct(k["relative_error"].as_f64()));
+        let k = water(d).and_then(|k| k.interface_riemann);
+        let k = k.as_ref();
+        let _ = writeln!(w, "| first water shock pressure (slab, artificial, {}) [Pa] | {} | {} | {} | exact Riemann problem products/water |", k.and_then(|k| k.gauge.as_deref()).unwrap_or("?"), g(k.and_then(|k| k.first_water_shock_pressure_pa)), g(k.map(|k| k.contact_pressure_pa)), pct(k.and_then(|k| k.relative_error)));
     }
     // How far out the models agree, within the tolerance of the study's far-field claim.
     for name in ["slab_in_water", "sphere", "sphere_far_field"] {
@@ -381,8 +450,8 @@ pub fn write(
             continue;
         };
         let (gr, ga) = (
-            key(r)["gauges"].as_array().cloned().unwrap_or_default(),
-            key(a)["gauges"].as_array().cloned().unwrap_or_default(),
+            water(r).map(|k| k.gauges).unwrap_or_default(),
+            water(a).map(|k| k.gauges).unwrap_or_default(),
         );
         let _ = writeln!(w, "\n### Gauges: {title}\n");
         let _ = writeln!(
@@ -394,22 +463,24 @@ pub fn write(
         if matches!(study, "sphere" | "sphere_far_field") {
             let _ = writeln!(w, "| R/a | p_m real [MPa] | p_m artificial [MPa] | real/artificial | Cole [MPa] | real vs Cole | artificial vs Cole | Penney–Dasgupta [MPa] | real/PD | θ real [µs] | I real [kPa·s] | E real [kJ/m²] |\n|---|---|---|---|---|---|---|---|---|---|---|---|");
             for (x, y) in gr.iter().zip(&ga) {
-                let ratio = x["peak_pressure_pa"].as_f64().zip(y["peak_pressure_pa"].as_f64()).map(|(p, q)| p / q);
+                let ratio = x.peak_pressure_pa.zip(y.peak_pressure_pa).map(|(p, q)| p / q);
+                let (sx, sy) = (x.similitude.as_ref(), y.similitude.as_ref());
+                let cole_x = sx.and_then(|s| s.cole.as_ref());
                 let _ = writeln!(
                     w,
                     "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
-                    in_unit(&x["r_over_a"], 1.0),
-                    in_unit(&x["peak_pressure_pa"], 1e6),
-                    in_unit(&y["peak_pressure_pa"], 1e6),
+                    in_unit(x.r_over_a, 1.0),
+                    in_unit(x.peak_pressure_pa, 1e6),
+                    in_unit(y.peak_pressure_pa, 1e6),
                     ratio.map(|q| format!("{q:.3}")).unwrap_or("—".into()),
-                    in_unit(&x["cole"]["peak_pressure_pa"], 1e6),
-                    pct(x["cole"]["peak_deviation"].as_f64()),
-                    pct(y["cole"]["peak_deviation"].as_f64()),
-                    in_unit(&x["penney_dasgupta_peak_pa"], 1e6),
-                    x["peak_over_penney_dasgupta"].as_f64().map(|q| format!("{q:.3}")).unwrap_or("—".into()),
-                    in_unit(&x["decay_time_s"], 1e-6),
-                    in_unit(&x["impulse_pa_s"], 1e3),
-                    in_unit(&x["energy_flux_j_m2"], 1e3),
+                    in_unit(cole_x.map(|c| c.peak_pressure_pa), 1e6),
+                    pct(cole_x.map(|c| c.peak_deviation)),
+                    pct(sy.and_then(|s| s.cole.as_ref()).map(|c| c.peak_deviation)),
+                    in_unit(sx.and_then(|s| s.penney_dasgupta_peak_pa), 1e6),
+                    sx.and_then(|s| s.peak_over_penney_dasgupta).map(|q| format!("{q:.3}")).unwrap_or("—".into()),
+                    in_unit(x.decay_time_s, 1e-6),
+                    in_unit(x.impulse_pa_s, 1e3),
+                    in_unit(x.energy_flux_j_m2, 1e3),
                 );
             }
             let _ = writeln!(w, "\nCole's similitude (W in kg, R in m) is used only inside its validity range, about 3.4 MPa < p_m < 138 MPa.");
@@ -432,20 +503,20 @@ pub fn write(
         } else {
             let _ = writeln!(w, "| R/a | p_m real [MPa] | p_m artificial [MPa] | real/artificial | arrival real [µs] | arrival artificial [µs] | θ real [µs] | I real [kPa·s] | E real [kJ/m²] | window cut by the run's end |\n|---|---|---|---|---|---|---|---|---|---|");
             for (x, y) in gr.iter().zip(&ga) {
-                let ratio = x["peak_pressure_pa"].as_f64().zip(y["peak_pressure_pa"].as_f64()).map(|(p, q)| p / q);
+                let ratio = x.peak_pressure_pa.zip(y.peak_pressure_pa).map(|(p, q)| p / q);
                 let _ = writeln!(
                     w,
                     "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
-                    in_unit(&x["r_over_a"], 1.0),
-                    in_unit(&x["peak_pressure_pa"], 1e6),
-                    in_unit(&y["peak_pressure_pa"], 1e6),
+                    in_unit(x.r_over_a, 1.0),
+                    in_unit(x.peak_pressure_pa, 1e6),
+                    in_unit(y.peak_pressure_pa, 1e6),
                     ratio.map(|q| format!("{q:.3}")).unwrap_or("—".into()),
-                    in_unit(&x["arrival_time_s"], 1e-6),
-                    in_unit(&y["arrival_time_s"], 1e-6),
-                    in_unit(&x["decay_time_s"], 1e-6),
-                    in_unit(&x["impulse_pa_s"], 1e3),
-                    in_unit(&x["energy_flux_j_m2"], 1e3),
-                    yes_no(&x["window_truncated"])
+                    in_unit(x.arrival_time_s, 1e-6),
+                    in_unit(y.arrival_time_s, 1e-6),
+                    in_unit(x.decay_time_s, 1e-6),
+                    in_unit(x.impulse_pa_s, 1e3),
+                    in_unit(x.energy_flux_j_m2, 1e3),
+                    yes_no(x.window_truncated)
                 );
             }
         }
@@ -465,29 +536,35 @@ pub fn write(
             w,
             "| {} | {} | {} | {:.2} | {:.3e} | {} | `{out_rel}/` |",
             d.job.label(),
-            s["particles"],
-            s["steps"],
-            s["performance"]["wall_time_s"].as_f64().unwrap_or(0.0),
-            s["performance"]["particle_steps_per_s"].as_f64().unwrap_or(0.0),
-            rel(s["conservation"]["relative_energy_change"].as_f64())
+            s.particles,
+            s.steps,
+            s.performance.wall_time_s,
+            s.performance.particle_steps_per_s,
+            rel(s.conservation.as_ref().and_then(|c| c.relative_energy_change))
         );
-        runs.push(json!({
-            "run": d.job.label(), "status": s["status"], "particles": s["particles"], "steps": s["steps"],
-            "wall_time_s": s["performance"]["wall_time_s"], "particle_steps_per_s": s["performance"]["particle_steps_per_s"],
-            "summary": format!("{out_rel}/summary.json"), "key_numbers": s["key_numbers"], "conservation": s["conservation"],
-        }));
+        runs.push(RunEntry {
+            run: d.job.label(),
+            status: s.status,
+            particles: s.particles,
+            steps: s.steps,
+            wall_time_s: s.performance.wall_time_s,
+            particle_steps_per_s: s.performance.particle_steps_per_s,
+            summary: format!("{out_rel}/summary.json"),
+            key_numbers: s.key_numbers.clone(),
+            conservation: s.conservation.clone(),
+        });
     }
     let m = crate::machine::describe();
     let _ = writeln!(
         w,
         "\nMachine: {}, {} cores, {} {}.",
-        m["cpu"].as_str().unwrap_or("unknown CPU"),
-        m["cores"],
-        m["os"].as_str().unwrap_or("?"),
-        m["arch"].as_str().unwrap_or("?")
+        m.cpu.as_deref().unwrap_or("unknown CPU"),
+        m.cores,
+        m.os,
+        m.arch
     );
     let prov = crate::provenance::describe(None);
-    let dirty = match prov["git_dirty"].as_bool() {
+    let dirty = match prov.git_dirty {
         Some(true) => " (with uncommitted changes)",
         Some(false) => "",
         None => " (checkout state unknown)",
@@ -495,10 +572,10 @@ pub fn write(
     let _ = writeln!(
         w,
         "\nProvenance: undex {} built from commit {}{dirty} with {}; run on {}. Case files (SHA-256 of the text as run, after the study's overrides):\n",
-        prov["undex_version"].as_str().unwrap_or("?"),
-        prov["git_commit"].as_str().unwrap_or("?"),
-        prov["rustc"].as_str().unwrap_or("?"),
-        prov["date_utc"].as_str().unwrap_or("?")
+        prov.undex_version,
+        prov.git_commit,
+        prov.rustc,
+        prov.date_utc
     );
     for d in done {
         let _ = writeln!(w, "- {}: `{}`", d.job.label(), crate::provenance::sha256(&d.case.text));
@@ -511,36 +588,41 @@ pub fn write(
         crate::provenance::sha256(&study.text)
     );
     write_atomic(&dir.join("report.md"), md.as_bytes()).map_err(|e| e.to_string())?;
-    let summary = json!({
-        "undex_version": env!("CARGO_PKG_VERSION"),
-        "paper": "M.B. Liu, G.R. Liu, K.Y. Lam, Z. Zong, Electronic Modeling 25(2), 2003",
-        "quick": quick,
-        "run_time_s": run_time,
-        "workers": workers,
-        "machine": crate::machine::describe(),
-        "provenance": crate::provenance::describe(None),
-        "study": {
-            "path": study.path.display().to_string(),
-            "builtin": study.builtin,
-            "sha256": crate::provenance::sha256(&study.text),
+    let summary = StudySummary {
+        undex_version: env!("CARGO_PKG_VERSION").to_string(),
+        paper: "M.B. Liu, G.R. Liu, K.Y. Lam, Z. Zong, Electronic Modeling 25(2), 2003".to_string(),
+        quick,
+        run_time_s: run_time,
+        workers,
+        machine: crate::machine::describe(),
+        provenance: crate::provenance::describe(None),
+        study: StudyFile {
+            path: study.path.display().to_string(),
+            builtin: study.builtin,
+            sha256: crate::provenance::sha256(&study.text),
         },
-        "claims": claims,
-        "runs": runs,
-        "figures": figures
+        claims,
+        runs,
+        figures: figures
             .iter()
-            .map(|f| json!({"name": f.name, "path": f.png, "svg_path": f.svg, "caption": f.caption}))
-            .collect::<Vec<_>>(),
-        "ratio_real_over_artificial": {
-            "slab_in_water": ratios(done, "slab_in_water"),
-            "sphere": ratios(done, "sphere"),
-            "sphere_far_field": ratios(done, "sphere_far_field"),
-            "agreement_within_5_percent_beyond_r_over_a": {
-                "slab_in_water": agreement_distance(&ratios(done, "slab_in_water"), 0.05),
-                "sphere": agreement_distance(&ratios(done, "sphere"), 0.05),
-                "sphere_far_field": agreement_distance(&ratios(done, "sphere_far_field"), 0.05),
+            .map(|f| FigureEntry {
+                name: f.name.clone(),
+                path: f.png.clone(),
+                svg_path: f.svg.clone(),
+                caption: f.caption.clone(),
+            })
+            .collect(),
+        ratio_real_over_artificial: Ratios {
+            slab_in_water: ratios(done, "slab_in_water"),
+            sphere: ratios(done, "sphere"),
+            sphere_far_field: ratios(done, "sphere_far_field"),
+            agreement_within_5_percent_beyond_r_over_a: Agreement {
+                slab_in_water: agreement_distance(&ratios(done, "slab_in_water"), 0.05),
+                sphere: agreement_distance(&ratios(done, "sphere"), 0.05),
+                sphere_far_field: agreement_distance(&ratios(done, "sphere_far_field"), 0.05),
             },
         },
-    });
+    };
     write_atomic(&dir.join("summary.json"), serde_json::to_string_pretty(&summary).expect("json").as_bytes())
         .map_err(|e| e.to_string())?;
     Ok(summary)
