@@ -5,17 +5,16 @@
 
 use super::error::{locate, InputError};
 use super::schema::*;
+use super::{outputs, scheme};
 use crate::materials::{build_material, library_material, reference_density};
 use std::path::{Path, PathBuf};
 use undex_core::boundary::{Boundary, OuterPressure};
-use undex_core::conduction::PriceConductivity;
 use undex_core::detonation::{BurnRule, Detonation, Initiation};
 use undex_core::eos::EquationOfState;
 use undex_core::material::Material;
 use undex_core::particles::InitialParticle;
 use undex_core::reference::bubble::{ATMOSPHERIC_PRESSURE, STANDARD_GRAVITY};
-use undex_core::viscosity::{Limiter, MonaghanViscosity, RiemannSolver};
-use undex_core::{Bounds, DensityMethod, Formulation, SchemeConfig, SmoothingLengthLaw};
+use undex_core::{Bounds, SchemeConfig};
 
 /// Bytes of memory one particle of a D-dimensional run needs (state, work arrays,
 /// neighbour lists, output buffers), rounded up; used to refuse runs that cannot fit.
@@ -569,79 +568,110 @@ pub(super) fn check_gauge_name(ck: &Checker, i: usize, name: &str, gauges: &[Gau
     Ok(())
 }
 
-/// `SlabDetonation` → `slab_detonation`: an enumeration value as the case file spells it.
-fn snake_case(name: &str) -> String {
-    let mut out = String::new();
-    for (i, c) in name.chars().enumerate() {
-        if c.is_uppercase() && i > 0 {
-            out.push('_');
-        }
-        out.extend(c.to_lowercase());
-    }
-    out
-}
-
 /// Check `file` (the parsed `text` of `path`) and build the case.
+/// Check `file` (the parsed `text` of `path`) and build the case. The checks run in a
+/// fixed order (case, time, scheme, materials, regions, detonation, particles, outputs,
+/// analysis), so a file with several faults is refused for the first of them.
 pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, InputError> {
     let ck = Checker { path, text: &text };
     let spec = &file;
+    check_case_section(&ck, &spec.case)?;
+    let output_times = output_times(&ck, &spec.time)?;
+    let mut scheme = scheme::scheme_config(&ck, &spec.scheme)?;
+    let (mut materials, region_material) = region_materials(&ck, spec)?;
+    if let Some(names) = &spec.scheme.viscosity.riemann_materials {
+        scheme.riemann_materials = scheme::riemann_materials(&ck, names, &materials)?;
+    }
+    for (i, r) in spec.regions.iter().enumerate() {
+        check_region_state_fields(&ck, i, r)?;
+    }
+    // the detonation data; the initiation is placed with the particles
+    let mut warnings = Vec::new();
+    let detonation_spec = check_detonation(&ck, spec, &region_material, &mut materials, &mut warnings)?;
+    let ambient_pa = ambient_pressure(&ck, spec, &materials, &region_material)?;
+    let (layout, gauges) = layout(&ck, spec, &materials, &region_material, detonation_spec, ambient_pa)?;
+    if let Some(dt) = spec.output.gauge_interval_s {
+        ck.non_negative("output.gauge_interval_s", dt)?;
+    }
+    outputs::check_figures(&ck, spec)?;
+    let lines = outputs::probe_lines(&ck, spec)?;
+    if let Some(a) = &spec.analysis {
+        outputs::check_analysis(&ck, spec, a, &gauges, ambient_pa)?;
+    }
+    warnings.extend(scheme::riemann_warnings(spec, &scheme, &materials));
+    Ok(Case {
+        path: path.to_path_buf(),
+        spec: file.clone(),
+        text: text.clone(),
+        materials,
+        scheme,
+        layout,
+        gauges,
+        lines,
+        output_times,
+        warnings,
+        ambient_pressure_pa: ambient_pa,
+    })
+}
 
-    // --- case
-    if spec.case.name.trim().is_empty() {
+/// The `[case]` section: a name that can name a directory, a dimension undex runs, and
+/// a geometry of that dimension.
+fn check_case_section(ck: &Checker, case: &CaseInfo) -> Result<(), InputError> {
+    if case.name.trim().is_empty() {
         return Err(ck.err("case.name", "must not be empty"));
     }
-    if spec.case.name.len() > MAX_NAME_CHARS {
+    if case.name.len() > MAX_NAME_CHARS {
         return Err(ck.err(
             "case.name",
             format!(
                 "has {} characters; at most {MAX_NAME_CHARS} are allowed (it names the output directory runs/<name>)",
-                spec.case.name.len()
+                case.name.len()
             ),
         ));
     }
-    if spec.case.name.starts_with('.')
-        || !spec.case.name.chars().all(|c| c.is_ascii_alphanumeric() || "_-.".contains(c))
-    {
+    if case.name.starts_with('.') || !case.name.chars().all(|c| c.is_ascii_alphanumeric() || "_-.".contains(c)) {
         return Err(ck.err(
             "case.name",
-            format!("\"{}\" may contain only letters, digits, '_', '-' and '.' (no '/' or spaces), and not start with '.': it names the default output directory runs/<name>", spec.case.name),
+            format!("\"{}\" may contain only letters, digits, '_', '-' and '.' (no '/' or spaces), and not start with '.': it names the default output directory runs/<name>", case.name),
         ));
     }
-    if !(1..=3).contains(&spec.case.dimension) {
-        return Err(ck.err(
-            "case.dimension",
-            format!("{} is not a dimension undex runs; allowed: 1, 2, 3", spec.case.dimension),
-        ));
+    if !(1..=3).contains(&case.dimension) {
+        return Err(
+            ck.err("case.dimension", format!("{} is not a dimension undex runs; allowed: 1, 2, 3", case.dimension))
+        );
     }
-    if spec.case.dimension != 2 && spec.case.geometry == GeometryKind::Axisymmetric {
+    if case.dimension != 2 && case.geometry == GeometryKind::Axisymmetric {
         return Err(ck.err(
             "case.geometry",
             format!(
                 "\"axisymmetric\" is the 2D (r, z) geometry and requires case.dimension = 2, not {}",
-                spec.case.dimension
+                case.dimension
             ),
         ));
     }
-    if spec.case.dimension > 1 && spec.case.geometry == GeometryKind::Spherical {
+    if case.dimension > 1 && case.geometry == GeometryKind::Spherical {
         return Err(ck.err(
             "case.geometry",
             format!(
                 "\"spherical\" is the 1D spherically symmetric geometry; a {}D case is Cartesian (\"planar\"): give a ball-shaped region instead",
-                spec.case.dimension
+                case.dimension
             ),
         ));
     }
+    Ok(())
+}
 
-    // --- time
-    let end = ck.positive("time.end_s", spec.time.end_s)?;
-    if spec.time.output_times_s.len() > MAX_OUTPUT_TIMES {
+/// The sorted output times \[s\] of the `[time]` section, from 0 to the end time.
+fn output_times(ck: &Checker, time: &TimeControl) -> Result<Vec<f64>, InputError> {
+    let end = ck.positive("time.end_s", time.end_s)?;
+    if time.output_times_s.len() > MAX_OUTPUT_TIMES {
         return Err(ck.err(
             "time.output_times_s",
-            format!("lists {} times; at most {MAX_OUTPUT_TIMES} are allowed", spec.time.output_times_s.len()),
+            format!("lists {} times; at most {MAX_OUTPUT_TIMES} are allowed", time.output_times_s.len()),
         ));
     }
     let mut output_times = vec![0.0];
-    for (i, &t) in spec.time.output_times_s.iter().enumerate() {
+    for (i, &t) in time.output_times_s.iter().enumerate() {
         let field = format!("time.output_times_s[{i}]");
         ck.non_negative(&field, t)?;
         if t > end * (1.0 + 1e-12) {
@@ -649,14 +679,14 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
         }
         output_times.push(t.min(end));
     }
-    if let Some(dt) = spec.time.output_interval_s {
+    if let Some(dt) = time.output_interval_s {
         ck.positive("time.output_interval_s", dt)?;
-        if end / dt + spec.time.output_times_s.len() as f64 > MAX_OUTPUT_TIMES as f64 {
+        if end / dt + time.output_times_s.len() as f64 > MAX_OUTPUT_TIMES as f64 {
             return Err(ck.err(
                 "time.output_interval_s",
                 format!(
                     "{dt} s gives {:.0} outputs (with time.output_times_s); at most {MAX_OUTPUT_TIMES} are allowed",
-                    end / dt + spec.time.output_times_s.len() as f64
+                    end / dt + time.output_times_s.len() as f64
                 ),
             ));
         }
@@ -670,106 +700,15 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
     output_times.push(end);
     output_times.sort_by(f64::total_cmp);
     output_times.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * end);
-    if spec.time.max_steps == 0 {
+    if time.max_steps == 0 {
         return Err(ck.err("time.max_steps", "must be at least 1"));
     }
+    Ok(output_times)
+}
 
-    // --- scheme
-    let s = &spec.scheme;
-    let mut scheme = SchemeConfig {
-        h_factor: ck.positive("scheme.h_factor", s.h_factor)?,
-        smoothing_length: match s.smoothing_length {
-            SmoothingLengthKind::Variable => SmoothingLengthLaw::Density,
-            SmoothingLengthKind::Constant => SmoothingLengthLaw::Constant,
-            SmoothingLengthKind::VariableNotBelowInitial => SmoothingLengthLaw::DensityNotBelowInitial,
-        },
-        max_h_factor: match s.max_h_factor {
-            None => None,
-            Some(f) => {
-                ck.positive("scheme.max_h_factor", f)?;
-                if f < 1.0 {
-                    return Err(
-                        ck.err("scheme.max_h_factor", format!("must be >= 1 (a multiple of the initial h), got {f}"))
-                    );
-                }
-                Some(f)
-            }
-        },
-        initial_smoothing_length: match s.initial_smoothing_length_m {
-            Some(h) => Some(ck.positive("scheme.initial_smoothing_length_m", h)?),
-            None => None,
-        },
-        formulation: match s.formulation {
-            FormulationKind::Standard => Formulation::Standard,
-            FormulationKind::DensityWeighted => Formulation::DensityWeighted,
-        },
-        density: match s.density {
-            DensityKind::Continuity => DensityMethod::Continuity,
-            DensityKind::Summation => DensityMethod::Summation,
-        },
-        cfl: ck.positive("scheme.cfl", s.cfl)?,
-        // Both models keep the Monaghan coefficients: the viscosity's Π_ij, or (with
-        // the Riemann solver) only the time-step rule.
-        viscosity: MonaghanViscosity {
-            alpha: ck.non_negative("scheme.viscosity.alpha", s.viscosity.alpha)?,
-            beta: ck.non_negative("scheme.viscosity.beta", s.viscosity.beta)?,
-            eta_factor: ck.positive("scheme.viscosity.eta_factor", s.viscosity.eta_factor)?,
-        },
-        riemann: match s.viscosity.model {
-            ViscosityModel::Monaghan => {
-                for (key, given) in [
-                    ("limiter", s.viscosity.limiter.is_some()),
-                    ("shock_slope", s.viscosity.shock_slope.is_some()),
-                    ("shock_switch", s.viscosity.shock_switch.is_some()),
-                    ("riemann_materials", s.viscosity.riemann_materials.is_some()),
-                ] {
-                    if given {
-                        return Err(ck.err(
-                            &format!("scheme.viscosity.{key}"),
-                            "is a parameter of model = \"riemann\"; the \"monaghan\" viscosity has none such",
-                        ));
-                    }
-                }
-                None
-            }
-            ViscosityModel::Riemann => {
-                let defaults = RiemannSolver::default();
-                Some(RiemannSolver {
-                    limiter: match s.viscosity.limiter {
-                        None => defaults.limiter,
-                        Some(LimiterKind::FirstOrder) => Limiter::FirstOrder,
-                        Some(LimiterKind::Minmod) => Limiter::Minmod,
-                        Some(LimiterKind::VanLeer) => Limiter::VanLeer,
-                    },
-                    shock_slope: ck.non_negative(
-                        "scheme.viscosity.shock_slope",
-                        s.viscosity.shock_slope.unwrap_or(defaults.shock_slope),
-                    )?,
-                    shock_switch: ck.non_negative(
-                        "scheme.viscosity.shock_switch",
-                        s.viscosity.shock_switch.unwrap_or(defaults.shock_switch),
-                    )?,
-                })
-            }
-        },
-        conduction: match s.conduction.model {
-            ConductionModel::None => None,
-            ConductionModel::Price2008 => {
-                Some(PriceConductivity { alpha_u: ck.non_negative("scheme.conduction.alpha_u", s.conduction.alpha_u)? })
-            }
-        },
-        min_time_step: ck.positive("scheme.min_time_step_s", s.min_time_step_s)?,
-        // Set once the materials are known (below).
-        riemann_materials: Vec::new(),
-    };
-    if scheme.cfl > 1.0 {
-        return Err(ck.err(
-            "scheme.cfl",
-            format!("{} is above 1; the leapfrog is unstable there (the seed uses 0.3)", scheme.cfl),
-        ));
-    }
-
-    // --- regions and materials
+/// The case's materials, each built once, and the index in them of each region's
+/// material.
+fn region_materials(ck: &Checker, spec: &CaseFile) -> Result<(Vec<Material>, Vec<usize>), InputError> {
     if spec.regions.is_empty() {
         return Err(ck.err("region", "the case has no [[region]]: at least one is needed"));
     }
@@ -819,232 +758,30 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
     if materials.len() > u16::MAX as usize {
         return Err(ck.err("region", "too many materials"));
     }
-    if let Some(names) = &spec.scheme.viscosity.riemann_materials {
-        scheme.riemann_materials = riemann_materials(&ck, names, &materials)?;
-    }
+    Ok((materials, region_material))
+}
 
-    for (i, r) in spec.regions.iter().enumerate() {
-        check_region_state_fields(&ck, i, r)?;
-    }
-
-    // --- detonation data (the initiation is placed with the particles)
-    let mut warnings = Vec::new();
-    let detonation_spec = check_detonation(&ck, spec, &region_material, &mut materials, &mut warnings)?;
-
-    let ambient_pa = ambient_pressure(&ck, spec, &materials, &region_material)?;
-
-    // --- particles, boundaries, gauges: in the case's dimension
-    let (layout, gauges) = match spec.case.dimension {
+/// The particles, boundaries and gauges in the case's dimension.
+fn layout(
+    ck: &Checker,
+    spec: &CaseFile,
+    materials: &[Material],
+    region_material: &[usize],
+    detonation_spec: Option<&DetonationSpec>,
+    ambient_pa: f64,
+) -> Result<(Layout, Vec<Gauge>), InputError> {
+    Ok(match spec.case.dimension {
         1 => {
-            let (s, g) = super::line::build(&ck, spec, &materials, &region_material, detonation_spec, ambient_pa)?;
+            let (s, g) = super::line::build(ck, spec, materials, region_material, detonation_spec, ambient_pa)?;
             (Layout::Line(s), g)
         }
         2 => {
-            let (s, g) = super::space::build::<2>(&ck, spec, &materials, &region_material, detonation_spec)?;
+            let (s, g) = super::space::build::<2>(ck, spec, materials, region_material, detonation_spec)?;
             (Layout::Plane(s), g)
         }
         _ => {
-            let (s, g) = super::space::build::<3>(&ck, spec, &materials, &region_material, detonation_spec)?;
+            let (s, g) = super::space::build::<3>(ck, spec, materials, region_material, detonation_spec)?;
             (Layout::Space(s), g)
         }
-    };
-    if let Some(dt) = spec.output.gauge_interval_s {
-        ck.non_negative("output.gauge_interval_s", dt)?;
-    }
-
-    // --- output and analysis
-    const FIGURES: &[&str] = &["profiles", "gauges", "exact", "peak_pressure", "field_maps", "directivity"];
-    for (i, f) in spec.output.figures.iter().enumerate() {
-        if !FIGURES.contains(&f.as_str()) {
-            return Err(ck.err(
-                &format!("output.figures[{i}]"),
-                format!("unknown figure set \"{f}\"; allowed: {}", FIGURES.join(", ")),
-            ));
-        }
-        let dimension = spec.case.dimension;
-        if f == "directivity" && spec.analysis.as_ref().map(|a| a.kind) != Some(AnalysisKind::Directivity) {
-            return Err(ck.err(
-                &format!("output.figures[{i}]"),
-                "\"directivity\" draws the directivity analysis: it needs [analysis] kind = \"directivity\"",
-            ));
-        }
-        if f == "field_maps" && (dimension != 2 || !spec.output.profiles) {
-            return Err(ck.err(
-                &format!("output.figures[{i}]"),
-                format!(
-                    "\"field_maps\" maps a 2D run from its profiles (dimension 2, output.profiles = true); this case \
-                     has dimension {dimension}{} (for 3D, open the snapshots in ParaView)",
-                    if spec.output.profiles { "" } else { " and no profiles" }
-                ),
-            ));
-        }
-    }
-    let mut lines: Vec<ProbeLine> = Vec::new();
-    for (i, l) in spec.output.lines.iter().enumerate() {
-        let f = |k: &str| format!("output.line[{i}].{k}");
-        ck.name(&f("name"), "the line name", &l.name)?;
-        if !l.name.chars().all(|c| c.is_ascii_alphanumeric() || "_-.".contains(c)) || l.name.starts_with('.') {
-            return Err(ck.err(
-                &f("name"),
-                "may contain only letters, digits, '_', '-' and '.': it names a file lines/<name>_NNNN.csv",
-            ));
-        }
-        if lines.iter().any(|o| o.name == l.name) {
-            return Err(ck.err(&f("name"), format!("\"{}\" is the name of another line", l.name)));
-        }
-        let d = spec.case.dimension as usize;
-        for (key, c) in [("from_m", &l.from_m), ("to_m", &l.to_m)] {
-            if c.components().len() != d {
-                return Err(
-                    ck.err(&f(key), format!("must have {d} component(s) in a {d}D case, got {}", c.components().len()))
-                );
-            }
-            for &x in c.components() {
-                ck.finite(&f(key), x)?;
-            }
-        }
-        if !(2..=MAX_LINE_POINTS).contains(&l.points) {
-            return Err(ck.err(&f("points"), format!("must be 2 to {MAX_LINE_POINTS}, got {}", l.points)));
-        }
-        lines.push(ProbeLine {
-            name: l.name.clone(),
-            from: l.from_m.components().to_vec(),
-            to: l.to_m.components().to_vec(),
-            points: l.points as usize,
-        });
-    }
-    if let Some(a) = &spec.analysis {
-        let any_dimension = matches!(
-            a.kind,
-            AnalysisKind::Sedov
-                | AnalysisKind::Noh
-                | AnalysisKind::Sod
-                | AnalysisKind::WallReflection
-                | AnalysisKind::Directivity
-        );
-        if spec.case.dimension > 1 && !any_dimension {
-            return Err(ck.err(
-                "analysis.kind",
-                format!(
-                    "\"{}\" is an analysis of 1D runs; a {}D case can ask for \"sedov\", \"noh\", \"sod\", \"wall_reflection\" or \"directivity\" (or no analysis)",
-                    snake_case(&format!("{:?}", a.kind)),
-                    spec.case.dimension
-                ),
-            ));
-        }
-        if let Some(v) = a.charge_size_m {
-            ck.positive("analysis.charge_size_m", v)?;
-        }
-        if let Some(v) = a.charge_mass_kg {
-            ck.positive("analysis.charge_mass_kg", v)?;
-        }
-        if let Some(v) = a.blast_energy_j {
-            ck.positive("analysis.blast_energy_j", v)?;
-        }
-        if a.kind == AnalysisKind::Directivity {
-            if spec.case.dimension == 1 {
-                return Err(ck.err(
-                    "analysis.kind",
-                    "\"directivity\" compares directions around a charge: it needs a 2D or 3D case",
-                ));
-            }
-            if gauges.is_empty() {
-                return Err(ck.err("analysis.kind", "\"directivity\" reads the gauges: add [[gauge]] entries"));
-            }
-            if let Some(c) = &a.centre_m {
-                let centre = match spec.case.dimension {
-                    2 => ck.vector::<2>("analysis.centre_m", c)?.to_vec(),
-                    _ => ck.vector::<3>("analysis.centre_m", c)?.to_vec(),
-                };
-                if let Some(g) = gauges.iter().find(|g| g.position == centre) {
-                    return Err(ck.err(
-                        "analysis.centre_m",
-                        format!("gauge \"{}\" sits at the centre: it has no direction", g.name),
-                    ));
-                }
-            }
-        } else if a.centre_m.is_some() {
-            return Err(ck.err("analysis.centre_m", "is a key of the \"directivity\" analysis only"));
-        }
-        if a.kind == AnalysisKind::WallReflection {
-            if ambient_pa != 0.0 {
-                return Err(ck.err(
-                    "analysis.kind",
-                    "\"wall_reflection\" takes the water at rest at p = 0 (no [ambient]) for now",
-                ));
-            }
-            for (field, name) in
-                [("analysis.incident_gauge", &a.incident_gauge), ("analysis.wall_gauge", &a.wall_gauge)]
-            {
-                match name {
-                    None => return Err(ck.err(field, "\"wall_reflection\" needs it: the name of a [[gauge]]")),
-                    Some(n) if !gauges.iter().any(|g| &g.name == n) => {
-                        return Err(ck.err(field, format!("no [[gauge]] is named \"{n}\"")))
-                    }
-                    _ => {}
-                }
-            }
-        }
-    }
-
-    // The Riemann solver is verified on planar 1D shocks only (docs/validation.md §5.1).
-    if scheme.riemann.is_some() {
-        if spec.case.dimension > 1 {
-            warnings.push(format!(
-                "scheme.viscosity.model = \"riemann\" is first order in {}D (its reconstruction is 1D only) and \
-                 unverified there (docs/validation.md §5.1)",
-                spec.case.dimension
-            ));
-        } else if spec.case.geometry == GeometryKind::Spherical {
-            let on = &scheme.riemann_materials;
-            let on_products =
-                materials.iter().enumerate().any(|(k, m)| m.explosive.is_some() && (on.is_empty() || on[k]));
-            if on_products {
-                warnings.push(
-                    "scheme.viscosity.model = \"riemann\" on the products is experimental in spherical geometry: \
-                     the 137 kg sphere fails at 6.8 ms with the default shock_slope (its innermost product shells \
-                     collapse); with scheme.viscosity.riemann_materials naming the water alone it finishes \
-                     (docs/validation.md §5.1)"
-                        .to_string(),
-                );
-            }
-        }
-    }
-
-    Ok(Case {
-        path: path.to_path_buf(),
-        spec: file.clone(),
-        text: text.clone(),
-        materials,
-        scheme,
-        layout,
-        gauges,
-        lines,
-        output_times,
-        warnings,
-        ambient_pressure_pa: ambient_pa,
     })
-}
-
-/// `scheme.viscosity.riemann_materials`: per material of the case, whether the Riemann
-/// solver applies to its pairs. Every name must be a material of a region.
-fn riemann_materials(ck: &Checker, names: &[String], materials: &[Material]) -> Result<Vec<bool>, InputError> {
-    let field = "scheme.viscosity.riemann_materials";
-    if names.is_empty() {
-        return Err(ck.err(field, "is empty; leave it out to apply the solver to every material"));
-    }
-    let mut on = vec![false; materials.len()];
-    for (i, name) in names.iter().enumerate() {
-        match materials.iter().position(|m| &m.name == name) {
-            Some(k) => on[k] = true,
-            None => {
-                let known: Vec<&str> = materials.iter().map(|m| m.name.as_str()).collect();
-                return Err(ck.err(
-                    &format!("{field}[{i}]"),
-                    format!("\"{name}\" is not a material of any region; the case's materials: {}", known.join(", ")),
-                ));
-            }
-        }
-    }
-    Ok(on)
 }
