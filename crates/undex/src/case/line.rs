@@ -93,6 +93,9 @@ pub(super) fn build(
         if r.shape.is_some() {
             return Err(ck.err(&f("shape"), "is for 2D and 3D regions; a 1D region is [x_min_m, x_max_m]"));
         }
+        if r.lattice.is_some() {
+            return Err(ck.err(&f("lattice"), "is for 2D and 3D regions; a 1D region is spaced by its spacing rule"));
+        }
         if r.x_max() <= r.x_min() {
             return Err(ck.err(
                 &f("x_max_m"),
@@ -451,6 +454,7 @@ mod tests {
             particles: None,
             spacing_m: None,
             grading: Some(GradingSpec { first_spacing_m: 1e-3, growth: 1.02, max_spacing_m: 0.05, from: Side::Min }),
+            lattice: None,
         };
         let w = cell_widths(&r, 10.0);
         let sum: f64 = w.iter().sum();

@@ -355,6 +355,8 @@ pub struct RegionSpec {
     pub spacing_m: Option<f64>,
     /// … or (1D) spacing growing geometrically away from one end.
     pub grading: Option<GradingSpec>,
+    /// 2D/3D: the lattice that fills the shape (default square in 2D, cubic in 3D).
+    pub lattice: Option<LatticeKind>,
 }
 
 impl RegionSpec {
@@ -435,6 +437,31 @@ pub enum ShapeKind {
     Box,
     Ball,
     Cylinder,
+}
+
+/// The lattice of a 2D or 3D region: "square" (2D) or "cubic" (3D), one site per cell
+/// (`case/shape.rs`); "hexagonal" (2D) or "fcc" (3D, face-centred cubic), close-packed
+/// (`case/lattice.rs`). The same `spacing_m` gives every lattice the volume per site
+/// `spacing_m`^D.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LatticeKind {
+    Square,
+    Hexagonal,
+    Cubic,
+    Fcc,
+}
+
+impl LatticeKind {
+    /// The name as the case file spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            LatticeKind::Square => "square",
+            LatticeKind::Hexagonal => "hexagonal",
+            LatticeKind::Cubic => "cubic",
+            LatticeKind::Fcc => "fcc",
+        }
+    }
 }
 
 /// A coordinate axis.

@@ -1,11 +1,13 @@
 //! The particles of a 2D or 3D case (Cartesian; a 2D run is a slice of unit depth, or,
 //! with `geometry = "axisymmetric"`, the r–z half-plane of rings, x = r ≥ 0, y = z):
-//! regions as shapes filled with a square or cubic lattice (`shape.rs`), later regions
-//! painted over earlier ones, symmetry planes on axis-aligned planes, gauges at points.
+//! regions as shapes filled with a square or cubic lattice (`shape.rs`) or a close-packed
+//! one (`lattice.rs`), later regions painted over earlier ones, symmetry planes on
+//! axis-aligned planes, gauges at points.
 //! An axisymmetric lattice particle at radius r has the mass of its ring, 2π r ρ Δr Δz.
 
 use super::build::{check_gauge_name, check_memory, detonation, region_state, Checker, Gauge, Setup};
 use super::error::InputError;
+use super::lattice::{self, Layers};
 use super::schema::*;
 use super::shape::Shape;
 use undex_core::boundary::{Boundary, SymmetryPlane};
@@ -103,6 +105,78 @@ fn shape<const D: usize>(ck: &Checker, i: usize, r: &RegionSpec) -> Result<Shape
     }
 }
 
+/// Whether region `i` is close-packed (hexagonal, fcc) rather than square or cubic, its
+/// `lattice` checked against the dimension and the geometry.
+fn close_packed<const D: usize>(
+    ck: &Checker,
+    i: usize,
+    r: &RegionSpec,
+    geometry: GeometryKind,
+) -> Result<bool, InputError> {
+    let field = format!("region[{i}].lattice");
+    let (cartesian, packed) =
+        if D == 2 { (LatticeKind::Square, LatticeKind::Hexagonal) } else { (LatticeKind::Cubic, LatticeKind::Fcc) };
+    match r.lattice {
+        None => Ok(false),
+        Some(k) if k == cartesian => Ok(false),
+        Some(k) if k == packed => {
+            if geometry == GeometryKind::Axisymmetric {
+                // Every mirror line of the hexagonal lattice passes through sites, so the axis
+                // would carry sites, whose rings 2π r ρ ΔA have no mass.
+                return Err(ck.err(
+                    &field,
+                    "\"hexagonal\" would put sites on the axis r = 0, whose rings have no mass; an axisymmetric run is \"square\"",
+                ));
+            }
+            Ok(true)
+        }
+        Some(k) => Err(ck.err(
+            &field,
+            format!(
+                "\"{}\" is not a lattice of a {D}D region: \"{}\" (the default) or \"{}\"",
+                k.name(),
+                cartesian.name(),
+                packed.name()
+            ),
+        )),
+    }
+}
+
+/// The symmetry plane at `pos` along `axis` must lie on a layer of each close-packed
+/// region whose sites come within a layer of it, or it would not mirror that lattice onto
+/// itself.
+fn check_plane_on_layers<const D: usize>(
+    ck: &Checker,
+    field: &str,
+    axis: usize,
+    pos: f64,
+    particles: &[InitialParticle<D>],
+    region_of: &[usize],
+    layers: &[Option<Layers<D>>],
+) -> Result<(), InputError> {
+    for (i, l) in layers.iter().enumerate() {
+        let Some(l) = l else { continue };
+        let near = particles
+            .iter()
+            .zip(region_of)
+            .any(|(p, &r)| r == i && (p.position[axis] - pos).abs() < l.step[axis] * (1.0 - Layers::<D>::TOLERANCE));
+        if near && !l.on_layer(axis, pos) {
+            let n = ((pos - l.origin[axis]) / l.step[axis]).floor();
+            let (below, above) = (l.origin[axis] + n * l.step[axis], l.origin[axis] + (n + 1.0) * l.step[axis]);
+            return Err(ck.err(
+                field,
+                format!(
+                    "{pos} m is not on a layer of region[{i}]'s close-packed lattice (layers along {} at {} m + n × {} m), so the plane would not mirror it onto itself; put the plane on a layer, e.g. {below} m or {above} m",
+                    ["x", "y", "z"][axis],
+                    l.origin[axis],
+                    l.step[axis]
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Build the particle set of a D = 2 or 3 case; `region_material[i]` is the index in
 /// `materials` of region i's material.
 pub(super) fn build<const D: usize>(
@@ -122,6 +196,7 @@ pub(super) fn build<const D: usize>(
     let mut shapes = Vec::with_capacity(spec.regions.len());
     let mut spacing = Vec::with_capacity(spec.regions.len());
     let mut velocity = Vec::with_capacity(spec.regions.len());
+    let mut packed = Vec::with_capacity(spec.regions.len());
     let (mut estimated, mut largest) = (0.0f64, (0.0f64, String::new()));
     for (i, r) in spec.regions.iter().enumerate() {
         let f = |k: &str| format!("region[{i}].{k}");
@@ -140,7 +215,8 @@ pub(super) fn build<const D: usize>(
             None => return Err(ck.err(&f("spacing_m"), format!("is required: the lattice spacing of a {D}D region"))),
         };
         let sh = shape::<D>(ck, i, r)?;
-        let n = sh.site_count_bound(s);
+        let is_packed = close_packed::<D>(ck, i, r, spec.case.geometry)?;
+        let n = if is_packed { lattice::site_count_bound(&sh, s) } else { sh.site_count_bound(s) };
         estimated += n;
         if n > largest.0 {
             largest = (n, f("spacing_m"));
@@ -148,15 +224,25 @@ pub(super) fn build<const D: usize>(
         velocity.push(super::velocity::region_velocity::<D>(ck, i, r.velocity_m_s.as_ref(), r.velocity.as_ref())?);
         shapes.push(sh);
         spacing.push(s);
+        packed.push(is_packed);
     }
     check_memory(ck, estimated, D, &largest.1)?;
 
     // --- particles: each region's lattice, less what a later region covers
     let mut particles = Vec::new();
+    // the region of each particle, and the layers of each close-packed region
+    let mut region_of = Vec::new();
+    let mut layers: Vec<Option<Layers<D>>> = vec![None; spec.regions.len()];
     for (i, r) in spec.regions.iter().enumerate() {
         let m_idx = region_material[i];
         let (density, specific_energy) = region_state(ck, i, r, &materials[m_idx], 0.0)?;
-        let (sites, cell_volume) = shapes[i].lattice(spacing[i]);
+        let (sites, cell_volume) = if packed[i] {
+            let (sites, volume, l) = lattice::sites(&shapes[i], spacing[i]);
+            layers[i] = Some(l);
+            (sites, volume)
+        } else {
+            shapes[i].lattice(spacing[i])
+        };
         let mass = density * cell_volume;
         let before = particles.len();
         for p in sites {
@@ -171,6 +257,7 @@ pub(super) fn build<const D: usize>(
                 mass,
                 material: m_idx as u16,
             });
+            region_of.push(i);
         }
         if particles.len() == before {
             return Err(ck.err(
@@ -227,11 +314,21 @@ pub(super) fn build<const D: usize>(
         seen[axis][side] = true;
         let end = if b.side == Side::Min { extent.min[axis] } else { extent.max[axis] };
         let pos = ck.finite(&f("position_m"), b.position_m.unwrap_or(end))?;
-        let beyond = |p: &InitialParticle<D>| match b.side {
-            Side::Min => p.position[axis] <= pos,
-            Side::Max => p.position[axis] >= pos,
+        if b.kind == BoundaryKind::Symmetry {
+            check_plane_on_layers(ck, &f("position_m"), axis, pos, &particles, &region_of, &layers)?;
+        }
+        // A close-packed site within round-off of the plane is on it (`lattice.rs`).
+        let on_plane = |p: &InitialParticle<D>, r: usize| {
+            layers[r].is_some_and(|l| (p.position[axis] - pos).abs() <= Layers::<D>::TOLERANCE * l.step[axis])
         };
-        if particles.iter().any(beyond) {
+        let beyond = |p: &InitialParticle<D>, r: usize| {
+            !on_plane(p, r)
+                && match b.side {
+                    Side::Min => p.position[axis] <= pos,
+                    Side::Max => p.position[axis] >= pos,
+                }
+        };
+        if particles.iter().zip(&region_of).any(|(p, &r)| beyond(p, r)) {
             if b.kind == BoundaryKind::Free {
                 return Err(ck.err(
                     &f("position_m"),
@@ -240,7 +337,11 @@ pub(super) fn build<const D: usize>(
             }
             // A symmetry plane through the regions keeps the part on its inner side: a
             // full ball with three planes through its centre becomes an octant run.
-            particles.retain(|p| !beyond(p));
+            let keep: Vec<bool> = particles.iter().zip(&region_of).map(|(p, &r)| !beyond(p, r)).collect();
+            let mut k = keep.iter();
+            particles.retain(|_| *k.next().unwrap());
+            let mut k = keep.iter();
+            region_of.retain(|_| *k.next().unwrap());
             if particles.is_empty() {
                 return Err(
                     ck.err(&f("position_m"), format!("{pos} m leaves no particle on the inner side of the plane"))
@@ -252,6 +353,14 @@ pub(super) fn build<const D: usize>(
             }
         }
         if b.kind == BoundaryKind::Symmetry {
+            // A close-packed site on the plane keeps the half of its mass on the inner
+            // side; its mirror image is the other half.
+            for (p, &r) in particles.iter_mut().zip(&region_of) {
+                if on_plane(p, r) {
+                    p.position[axis] = pos;
+                    p.mass *= 0.5;
+                }
+            }
             let sign = if b.side == Side::Min { 1.0 } else { -1.0 };
             let point: [f64; D] = std::array::from_fn(|k| if k == axis { pos } else { 0.0 });
             let normal: [f64; D] = std::array::from_fn(|k| if k == axis { sign } else { 0.0 });
