@@ -3,9 +3,12 @@
 
 pub mod build;
 pub mod error;
+pub mod lattice;
 pub mod line;
 pub mod load;
+mod outputs;
 pub mod schema;
+mod scheme;
 pub mod shape;
 pub mod space;
 pub mod velocity;
