@@ -13,9 +13,10 @@
 use crate::case::Case;
 use crate::case::{Layout, Setup};
 use crate::checkpoint::{Checkpoint, RunRecord};
-use crate::output::csv::{write_gauges, write_profile, ProfileRow};
+use crate::output::csv::{write_gauges, write_profile};
 use crate::output::dir::OutputDir;
-use crate::output::vtk::{write_pvd, write_vtp, FieldData, PointData, Values};
+use crate::output::fields::{self, particle_fields, Particles};
+use crate::output::vtk::{write_pvd, write_snapshot};
 use crate::output::{write_atomic, write_atomic_with};
 use crate::progress::Progress;
 use crate::summary::{self, Components, Summary};
@@ -219,16 +220,9 @@ struct Writer<'a> {
 }
 
 impl Writer<'_> {
-    /// The name, with its unit, of the particle mass: per unit area in 1D planar runs,
-    /// the whole shell in spherical ones, per unit depth in 2D, a mass in 3D.
-    fn mass_column(&self) -> &'static str {
-        match (self.case.dimension(), self.case.geometry()) {
-            (1, crate::case::schema::GeometryKind::Planar) => "mass_kg_m2",
-            (1, crate::case::schema::GeometryKind::Spherical) => "mass_kg",
-            (2, crate::case::schema::GeometryKind::Axisymmetric) => "mass_kg",
-            (2, _) => "mass_kg_m",
-            _ => "mass_kg",
-        }
+    /// The fields that profiles and snapshots write.
+    fn fields<const D: usize>(&self) -> Vec<fields::Field<D>> {
+        particle_fields(fields::mass(self.case.dimension(), self.case.geometry()))
     }
 
     /// Write profile `name` of the state at time `time` \[s\], a row per particle in
@@ -242,33 +236,15 @@ impl Writer<'_> {
         state: &ParticleState<D>,
     ) -> std::io::Result<String> {
         let rel = format!("profiles/{name}.csv");
-        let mats = &self.case.materials;
+        let material_names = self.material_names();
+        let particles = Particles { positions, fields, state, material_names: &material_names };
         write_atomic_with(&self.dir.join(&rel), |w| {
-            write_profile(
-                w,
-                time,
-                self.mass_column(),
-                output_order(state).into_iter().map(|i| ProfileRow {
-                    position: positions[i],
-                    density: fields[i].density,
-                    velocity: fields[i].velocity,
-                    pressure: fields[i].pressure,
-                    specific_energy: fields[i].specific_energy,
-                    smoothing_length: fields[i].smoothing_length,
-                    sound_speed: fields[i].sound_speed,
-                    burn_fraction: state.burn_fraction[i],
-                    material: mats[state.material[i] as usize].name.as_str(),
-                    id: state.id[i],
-                    mass: state.mass[i],
-                }),
-            )
+            write_profile(w, time, &self.fields(), &particles, &output_order(state))
         })?;
         Ok(rel)
     }
 
-    /// Write snapshot `name` of the state at time `time` \[s\], with the particle mass and,
-    /// as field data, the time and the material names the `material` index refers to;
-    /// the points in `output_order`.
+    /// Write snapshot `name` of the state at time `time` \[s\], the points in `output_order`.
     fn snapshot<const D: usize>(
         &self,
         name: &str,
@@ -278,35 +254,16 @@ impl Writer<'_> {
         state: &ParticleState<D>,
     ) -> std::io::Result<String> {
         let rel = format!("snapshots/{name}.vtp");
-        let order = output_order(state);
-        let points: Vec<[f64; 3]> = order.iter().map(|&i| padded(&positions[i])).collect();
-        let col = |f: fn(&FullStep<D>) -> f64| order.iter().map(|&i| f(&fields[i])).collect::<Vec<f64>>();
-        let density = col(|s| s.density);
-        let pressure = col(|s| s.pressure);
-        let energy = col(|s| s.specific_energy);
-        let h = col(|s| s.smoothing_length);
-        let c = col(|s| s.sound_speed);
-        let velocity: Vec<[f64; 3]> = order.iter().map(|&i| padded(&fields[i].velocity)).collect();
-        let material: Vec<i32> = order.iter().map(|&i| state.material[i] as i32).collect();
-        let id: Vec<i32> = order.iter().map(|&i| state.id[i] as i32).collect();
-        let burn_fraction: Vec<f64> = order.iter().map(|&i| state.burn_fraction[i]).collect();
-        let mass: Vec<f64> = order.iter().map(|&i| state.mass[i]).collect();
-        let data = [
-            PointData { name: "density_kg_m3", values: Values::Scalar(&density) },
-            PointData { name: "velocity_m_s", values: Values::Vector3(&velocity) },
-            PointData { name: "pressure_pa", values: Values::Scalar(&pressure) },
-            PointData { name: "specific_energy_j_kg", values: Values::Scalar(&energy) },
-            PointData { name: "smoothing_length_m", values: Values::Scalar(&h) },
-            PointData { name: "sound_speed_m_s", values: Values::Scalar(&c) },
-            PointData { name: "burn_fraction", values: Values::Scalar(&burn_fraction) },
-            PointData { name: "material", values: Values::Int(&material) },
-            PointData { name: "id", values: Values::Int(&id) },
-            PointData { name: self.mass_column(), values: Values::Scalar(&mass) },
-        ];
-        let names: Vec<&str> = self.case.materials.iter().map(|m| m.name.as_str()).collect();
-        let fields = FieldData { time: Some(time), strings: &[("material_names", &names[..])] };
-        write_atomic_with(&self.dir.join(&rel), |w| write_vtp(w, &points, &data, &fields))?;
+        let material_names = self.material_names();
+        let particles = Particles { positions, fields, state, material_names: &material_names };
+        write_atomic_with(&self.dir.join(&rel), |w| {
+            write_snapshot(w, &self.fields(), &particles, &output_order(state), time)
+        })?;
         Ok(rel)
+    }
+
+    fn material_names(&self) -> Vec<&str> {
+        self.case.materials.iter().map(|m| m.name.as_str()).collect()
     }
 
     /// Write probe line `k` of every `[[output.line]]`: the Shepard-interpolated fields at
@@ -455,11 +412,6 @@ fn output_order<const D: usize>(state: &ParticleState<D>) -> Vec<usize> {
         order.sort_unstable_by_key(|&i| state.id[i]);
     }
     order
-}
-
-/// A point or vector of a D-dimensional run in three components (VTK's).
-fn padded<const D: usize>(x: &[f64; D]) -> [f64; 3] {
-    std::array::from_fn(|k| if k < D { x[k] } else { 0.0 })
 }
 
 /// The simulation of `case`, whose `setup` is in D dimensions, in `geometry` with the

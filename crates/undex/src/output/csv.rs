@@ -2,80 +2,40 @@
 //! every column name. Numbers are written in Rust's shortest round-trip notation, so a
 //! value read back is bit-identical to the one computed.
 
+use super::fields::{Field, Particles, Value};
 use std::io::{self, Write};
 
-/// Columns of a 1D profile file, in order, followed by the particle mass (`mass_kg_m2`,
-/// per unit area, in planar runs; `mass_kg`, the whole shell, in spherical ones) and
-/// `time_s`, the time of the profile, the same on every row. In 2D and 3D `x_m` is
-/// followed by `y_m` (and `z_m`) and `velocity_m_s` is `velocity_x_m_s`,
-/// `velocity_y_m_s` (, `velocity_z_m_s`); see `profile_columns`.
-pub const PROFILE_COLUMNS: &[&str] = &[
-    "x_m",
-    "density_kg_m3",
-    "velocity_m_s",
-    "pressure_pa",
-    "specific_energy_j_kg",
-    "smoothing_length_m",
-    "sound_speed_m_s",
-    "burn_fraction",
-    "material",
-    "id",
-];
-
-/// The columns of a profile of a `dimension`-D run, before the mass and time columns.
-pub fn profile_columns(dimension: usize) -> Vec<String> {
-    let axes = &["x", "y", "z"][..dimension];
-    let mut columns = Vec::new();
-    for c in PROFILE_COLUMNS {
-        match (*c, dimension) {
-            (_, 1) => columns.push(c.to_string()),
-            ("x_m", _) => columns.extend(axes.iter().map(|a| format!("{a}_m"))),
-            ("velocity_m_s", _) => columns.extend(axes.iter().map(|a| format!("velocity_{a}_m_s"))),
-            _ => columns.push(c.to_string()),
-        }
-    }
-    columns
-}
-
-/// One row of a profile of a D-dimensional run (D ≤ 3 components used).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ProfileRow<'a, const D: usize> {
-    pub position: [f64; D],
-    pub density: f64,
-    pub velocity: [f64; D],
-    pub pressure: f64,
-    pub specific_energy: f64,
-    pub smoothing_length: f64,
-    pub sound_speed: f64,
-    pub burn_fraction: f64,
-    pub material: &'a str,
-    pub id: u32,
-    /// [kg/m²] in planar 1D runs, \[kg\] in spherical and 3D ones, \[kg/m\] in 2D ones.
-    pub mass: f64,
-}
-
-/// Write a profile at time `time` \[s\] (rows in the order given: 1D callers pass them
-/// sorted by position); `mass_column` names the mass column with its unit.
-pub fn write_profile<'a, const D: usize>(
+/// Write a profile at time `time` \[s\]: a column per field of `fields` (one per axis
+/// for a vector in 2D/3D, see `fields::Field::columns`), then `time_s`, the same on every
+/// row; a row per particle of `particles`, in `order` (1D callers pass them sorted by
+/// position).
+pub fn write_profile<const D: usize>(
     w: &mut dyn Write,
     time: f64,
-    mass_column: &str,
-    rows: impl Iterator<Item = ProfileRow<'a, D>>,
+    fields: &[Field<D>],
+    particles: &Particles<'_, D>,
+    order: &[usize],
 ) -> io::Result<()> {
-    writeln!(w, "{},{mass_column},time_s", profile_columns(D).join(","))?;
-    for r in rows {
-        for x in r.position {
-            write!(w, "{x:e},")?;
+    for f in fields {
+        for c in f.columns() {
+            write!(w, "{c},")?;
         }
-        write!(w, "{:e},", r.density)?;
-        for v in r.velocity {
-            write!(w, "{v:e},")?;
+    }
+    writeln!(w, "time_s")?;
+    for &i in order {
+        for f in fields {
+            match f.value {
+                Value::Position(_, get) | Value::Vector(_, get) => {
+                    for x in get(particles, i) {
+                        write!(w, "{x:e},")?;
+                    }
+                }
+                Value::Scalar(get) => write!(w, "{:e},", get(particles, i))?,
+                Value::Integer(get) => write!(w, "{},", get(particles, i))?,
+                Value::Material(get) => write!(w, "{},", particles.material_names[get(particles, i) as usize])?,
+            }
         }
-        writeln!(
-            w,
-            "{:e},{:e},{:e},{:e},{:e},{},{},{:e},{time:e}",
-            r.pressure, r.specific_energy, r.smoothing_length, r.sound_speed, r.burn_fraction, r.material, r.id, r.mass
-        )?;
+        writeln!(w, "{time:e}")?;
     }
     Ok(())
 }
@@ -129,6 +89,25 @@ pub fn write_gauges(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::case::schema::GeometryKind;
+    use crate::output::fields::{mass, particle_fields, two_particles};
+
+    /// The exact bytes of a 2D profile: a column per axis for the vectors, the material
+    /// by name, the id in decimal, the rows in the order given.
+    #[test]
+    fn a_profile_writes_the_field_table_in_order() {
+        let (positions, fields, state) = two_particles();
+        let particles =
+            Particles { positions: &positions, fields: &fields, state: &state, material_names: &["a", "b"] };
+        let mut out = Vec::new();
+        let table = particle_fields(mass(2, GeometryKind::Planar));
+        write_profile(&mut out, 2e-6, &table, &particles, &[1, 0]).unwrap();
+        let expected = "x_m,y_m,density_kg_m3,velocity_x_m_s,velocity_y_m_s,pressure_pa,specific_energy_j_kg,\
+                        smoothing_length_m,sound_speed_m_s,burn_fraction,material,id,mass_kg_m,time_s\n\
+                        5e-1,-5e-1,1.0005e3,1e0,0e0,1e5,1e0,1e-1,1.5e3,1e0,a,3,5e-1,2e-6\n\
+                        2.5e-1,-2.5e-1,1.00025e3,5e-1,0e0,1e5,1e0,1e-1,1.5e3,1e0,b,7,5e-1,2e-6\n";
+        assert_eq!(String::from_utf8(out).unwrap(), expected);
+    }
 
     #[test]
     fn numbers_round_trip_exactly() {

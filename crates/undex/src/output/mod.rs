@@ -1,10 +1,11 @@
 //! Writing results: files that appear atomically (written to a temporary name, then
 //! renamed into place), so a crash or Ctrl-C never leaves a half-written file under its
 //! final name; output directories that are marked, locked and never wrongly cleared
-//! (`dir`).
+//! (`dir`); the per-particle fields that profiles and snapshots write (`fields`).
 
 pub mod csv;
 pub mod dir;
+pub mod fields;
 pub mod vtk;
 
 use std::fs;

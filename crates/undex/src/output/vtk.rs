@@ -23,6 +23,8 @@
 //! Output is deterministic byte for byte: the same input gives the same bytes
 //! on any platform (values are written little-endian explicitly).
 //!
+//! [`write_snapshot`] writes the per-particle fields of `fields.rs` through [`write_vtp`].
+//!
 //! The writers take any [`Write`]; opening files, buffering and atomic
 //! renames are the caller's business. The `.vtp` writer already hands data to
 //! `out` in large chunks, so wrapping a `File` in a `BufWriter` is optional.
@@ -31,6 +33,7 @@
 //! names, non-finite times, empty paths) are reported as
 //! [`io::ErrorKind::InvalidInput`] *before* anything is written to `out`.
 
+use super::fields::{Field, Particles, Value};
 use std::fmt::Write as _;
 use std::io::{self, Write};
 
@@ -183,6 +186,63 @@ pub fn write_vtp<W: Write>(
 
     out.write_all(b"    </Piece>\n  </PolyData>\n</VTKFile>\n")?;
     out.flush()
+}
+
+/// Write a particle snapshot of `particles`, listed in `order`: the position field of
+/// `fields` as the points, every other field as a [`PointData`] array in the order of
+/// `fields` (a vector as a 3-vector, zero-padded; ids and material indices as Int32), and
+/// as field data the time `time` \[s\] and the `material_names` that the indices refer to.
+pub fn write_snapshot<W: Write, const D: usize>(
+    out: W,
+    fields: &[Field<D>],
+    particles: &Particles<'_, D>,
+    order: &[usize],
+    time: f64,
+) -> io::Result<()> {
+    let mut points = Vec::new();
+    let mut columns = Vec::new();
+    for f in fields {
+        match f.value {
+            Value::Position(_, get) => points = order.iter().map(|&i| padded(get(particles, i))).collect(),
+            Value::Scalar(get) => {
+                columns.push((f.name, Column::Scalar(order.iter().map(|&i| get(particles, i)).collect())))
+            }
+            Value::Vector(_, get) => {
+                columns.push((f.name, Column::Vector3(order.iter().map(|&i| padded(get(particles, i))).collect())))
+            }
+            Value::Integer(get) => {
+                columns.push((f.name, Column::Int(order.iter().map(|&i| get(particles, i) as i32).collect())))
+            }
+            Value::Material(get) => {
+                columns.push((f.name, Column::Int(order.iter().map(|&i| get(particles, i) as i32).collect())))
+            }
+        }
+    }
+    let data: Vec<PointData<'_>> = columns.iter().map(|(name, c)| PointData { name, values: c.values() }).collect();
+    let strings = [("material_names", particles.material_names)];
+    write_vtp(out, &points, &data, &FieldData { time: Some(time), strings: &strings })
+}
+
+/// The values of one point-data array of a snapshot, owned.
+enum Column {
+    Scalar(Vec<f64>),
+    Vector3(Vec<[f64; 3]>),
+    Int(Vec<i32>),
+}
+
+impl Column {
+    fn values(&self) -> Values<'_> {
+        match self {
+            Column::Scalar(v) => Values::Scalar(v),
+            Column::Vector3(v) => Values::Vector3(v),
+            Column::Int(v) => Values::Int(v),
+        }
+    }
+}
+
+/// A point or vector of a D-dimensional run in three components (VTK's).
+fn padded<const D: usize>(x: [f64; D]) -> [f64; 3] {
+    std::array::from_fn(|k| if k < D { x[k] } else { 0.0 })
 }
 
 /// Write a ParaView collection (`.pvd`) listing snapshots as a time series.
@@ -671,6 +731,48 @@ mod tests {
             let err = write_vtp(Vec::new(), &[[0.0; 3]], &[], &bad).unwrap_err();
             assert_eq!(err.kind(), io::ErrorKind::InvalidInput);
         }
+    }
+
+    /// A snapshot from the field table: the position as the points, every other field
+    /// as an array in the table's order (vectors padded, material and id as Int32), the
+    /// particles in the order given.
+    #[test]
+    fn a_snapshot_writes_the_field_table_in_order() {
+        use crate::case::schema::GeometryKind;
+        use crate::output::fields::{mass, particle_fields, two_particles};
+        let (positions, fields, state) = two_particles();
+        let particles =
+            Particles { positions: &positions, fields: &fields, state: &state, material_names: &["a", "b"] };
+        let mut buf = Vec::new();
+        write_snapshot(&mut buf, &particle_fields(mass(2, GeometryKind::Planar)), &particles, &[1, 0], 2e-6).unwrap();
+        let doc = String::from_utf8(buf).unwrap();
+        let (field_data, point_data) = doc.split_at(doc.find("</FieldData>").unwrap());
+        assert!(field_data.contains(">2e-6<") && field_data.contains(">97 0 98 0<"), "{field_data}");
+        let a = arrays(point_data);
+        let names: Vec<&str> = a.iter().map(|x| x.name.as_str()).collect();
+        assert_eq!(
+            names,
+            [
+                "density_kg_m3",
+                "velocity_m_s",
+                "pressure_pa",
+                "specific_energy_j_kg",
+                "smoothing_length_m",
+                "sound_speed_m_s",
+                "burn_fraction",
+                "material",
+                "id",
+                "mass_kg_m",
+                "Points",
+                "connectivity",
+                "offsets"
+            ]
+        );
+        assert_eq!(f64s(&a[0].bytes), [1000.5, 1000.25]);
+        assert_eq!((a[1].ncomp, f64s(&a[1].bytes)), (3, vec![1.0, 0.0, 0.0, 0.5, 0.0, 0.0]));
+        assert_eq!((a[7].ty.as_str(), i32s(&a[7].bytes)), ("Int32", vec![0, 1]));
+        assert_eq!((a[8].ty.as_str(), i32s(&a[8].bytes)), ("Int32", vec![3, 7]));
+        assert_eq!(f64s(&a[10].bytes), [0.5, -0.5, 0.0, 0.25, -0.25, 0.0]);
     }
 
     #[test]
