@@ -25,6 +25,10 @@
 //! with their masses and materials, finite values, sorted positions inside the domain,
 //! a clock within [0, end], a record that fits the case, an outer boundary's state if
 //! and only if the case has an outer pressure boundary.
+//!
+//! The state's columns are listed once, in `StateColumns`; the fields that profiles and
+//! snapshots write are another list (`output/fields.rs`), and changing it leaves this
+//! format alone.
 
 use crate::case::{Case, Layout, Setup};
 use crate::summary::Status;
@@ -67,7 +71,10 @@ pub struct RunRecord {
 
 /// The particle state by columns; vector quantities (position, half-step velocity,
 /// acceleration) hold D numbers per particle, particle by particle, so a 1D state is
-/// stored as it always was.
+/// stored as it always was. This struct is the checkpoint's list of columns, in the order
+/// stored; it is not the output fields' table (`output/fields.rs`), which lists what
+/// profiles and snapshots show of the full step, another set than the state a restart
+/// needs, and must not change the checkpoint's format when it changes.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 struct StateColumns {
     id: Vec<u32>,
@@ -87,6 +94,49 @@ struct StateColumns {
     time: f64,
     step: u64,
     previous_dt: f64,
+}
+
+impl StateColumns {
+    /// The lengths of the per-particle columns: the vectors (D numbers per particle),
+    /// then the others (one each). Every column is named here, so that a new one must
+    /// be counted in its length checks.
+    fn lengths(&self) -> ([usize; 3], [usize; 11]) {
+        let StateColumns {
+            id,
+            material,
+            mass,
+            position,
+            half_velocity,
+            half_density,
+            half_energy,
+            rate_density,
+            rate_acceleration,
+            rate_energy,
+            rate_time_step,
+            burn_fraction,
+            lighting_time,
+            initial_smoothing_length,
+            time: _,
+            step: _,
+            previous_dt: _,
+        } = self;
+        (
+            [position.len(), half_velocity.len(), rate_acceleration.len()],
+            [
+                id.len(),
+                material.len(),
+                mass.len(),
+                half_density.len(),
+                half_energy.len(),
+                rate_density.len(),
+                rate_energy.len(),
+                rate_time_step.len(),
+                burn_fraction.len(),
+                lighting_time.len(),
+                initial_smoothing_length.len(),
+            ],
+        )
+    }
 }
 
 /// 2D/3D: what the neighbour lists in use were built from, in the state's particle
@@ -199,7 +249,7 @@ impl Checkpoint {
     pub fn state<const D: usize>(&self) -> Result<ParticleState<D>, String> {
         let c = &self.state;
         let n = c.id.len();
-        if [c.position.len(), c.half_velocity.len(), c.rate_acceleration.len()].iter().any(|&l| l != n * D) {
+        if c.lengths().0.iter().any(|&l| l != n * D) {
             return Err(format!("the checkpoint's vectors do not have {D} components per particle"));
         }
         let vector = |v: &[f64], i: usize| -> [f64; D] { std::array::from_fn(|k| v[i * D + k]) };
@@ -308,22 +358,10 @@ impl Checkpoint {
         }
         let n = c.state.id.len();
         let s = &c.state;
-        let vector_lens = [s.position.len(), s.half_velocity.len(), s.rate_acceleration.len()];
+        let (vector_lens, lens) = s.lengths();
         if vector_lens.iter().any(|&l| l != vector_lens[0] || (n > 0 && l % n != 0) || (n == 0 && l != 0)) {
             return Err("damaged checkpoint: vector arrays that do not fit the particle count".to_string());
         }
-        let lens = [
-            s.material.len(),
-            s.mass.len(),
-            s.half_density.len(),
-            s.half_energy.len(),
-            s.rate_density.len(),
-            s.rate_energy.len(),
-            s.rate_time_step.len(),
-            s.burn_fraction.len(),
-            s.lighting_time.len(),
-            s.initial_smoothing_length.len(),
-        ];
         if lens.iter().any(|&l| l != n) {
             return Err("damaged checkpoint: particle arrays of different lengths".to_string());
         }
