@@ -2,7 +2,7 @@
 //! (`csv::write_profile`) and snapshots (`vtk::write_snapshot`) write, in their order —
 //! each field's name as written (the CSV column, the VTK array), its SI unit, its number
 //! of components and how to read it from a step's particles. Adding an output field is
-//! one line in that table.
+//! one entry in that table.
 //!
 //! The checkpoint keeps its own list (`checkpoint.rs: StateColumns`). It stores the
 //! persistent state a resumed run needs bit for bit — half-step values, the previous
