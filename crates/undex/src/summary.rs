@@ -61,7 +61,7 @@ impl Summary {
     /// The key numbers as the analysis that wrote them (`None`: no analysis, its error,
     /// or numbers of another kind).
     pub fn key_numbers_as<T: serde::de::DeserializeOwned>(&self) -> Option<T> {
-        self.key_numbers.clone().and_then(|v| serde_json::from_value(v).ok())
+        self.key_numbers.as_ref().and_then(|v| T::deserialize(v).ok())
     }
 
     /// The text of summary.json (pretty-printed, as it has always been).
