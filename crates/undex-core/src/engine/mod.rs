@@ -234,6 +234,8 @@ pub struct Simulation<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> {
     curve_keys: Vec<u64>,
     set: InteractionSet<D>,
     lists: NeighbourLists,
+    /// The blocks of the 1D pairwise loop, chosen at each list build (`rates`).
+    pair_blocks: rates::PairBlocks,
     /// The lists are kept while exact (`neighbours::Skin`).
     skin: Skin<D>,
     /// Number of times the neighbour lists were built.
@@ -346,6 +348,7 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
             curve_keys: Vec::with_capacity(if D > 1 { n } else { 0 }),
             set: InteractionSet::default(),
             lists: NeighbourLists::default(),
+            pair_blocks: rates::PairBlocks::default(),
             skin: Skin::new(if D == 1 { SKIN_FRACTION_1D } else { SKIN_FRACTION }),
             list_builds: 0,
             pair_mass: vec![0.0; n],
@@ -545,7 +548,14 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
             self.set.riemann_on.clear();
             self.set.riemann_on.extend(self.state.material.iter().map(|&k| on[k as usize]));
         }
-        let totals = rates::compute(&self.geometry, &self.lists, &self.scheme, &self.set, &mut self.rates);
+        let totals = rates::compute(
+            &self.geometry,
+            &self.lists,
+            &self.scheme,
+            &self.set,
+            &mut self.pair_blocks,
+            &mut self.rates,
+        );
         self.outer_rates();
         lap(&mut self.times.rates, &mut clock);
         self.pair_count += totals.pairs;

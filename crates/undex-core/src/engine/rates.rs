@@ -283,12 +283,13 @@ pub(super) fn compute<const D: usize, G: Geometry<D>>(
     lists: &NeighbourLists,
     scheme: &SchemeConfig,
     set: &InteractionSet<D>,
+    blocks: &mut PairBlocks,
     rates: &mut [Rates<D>],
 ) -> RateTotals {
     if D > 1 {
         compute_in_blocks(geometry, lists, scheme, set, rates)
     } else if pairwise(rates.len()) {
-        compute_pairwise(geometry, lists, scheme, set, rates)
+        compute_pairwise(geometry, lists, scheme, set, blocks, rates)
     } else {
         compute_gather(geometry, lists, scheme, set, rates)
     }
@@ -309,28 +310,117 @@ fn compute_pairwise<const D: usize, G: Geometry<D>>(
     lists: &NeighbourLists,
     scheme: &SchemeConfig,
     set: &InteractionSet<D>,
+    blocks: &mut PairBlocks,
     rates: &mut [Rates<D>],
 ) -> RateTotals {
     let n = rates.len();
-    let block = if D == 1 { chunk(n) } else { n.max(1) };
-    compute_pairwise_in_blocks(geometry, lists, scheme, set, rates, block)
+    let count = if D == 1 { n.div_ceil(chunk(n).max(1)) } else { 1 };
+    let starts = blocks.starts(lists, scheme, set, n, count);
+    compute_pairwise_in_blocks(geometry, lists, scheme, set, rates, starts)
 }
 
+/// The blocks of the 1D pairwise loop: contiguous runs of the real particles, one task
+/// each, that carry about the same pair work. A particle's work is its list's length
+/// where its pairs are computed (it moves or has pressure, or conduction is on) and 1
+/// where they are skipped. Blocks of equal counts left one thread idle while the other
+/// worked: in a spherical charge in water the water ahead of the shock is at rest, and
+/// its pairs cost nothing. The blocks are chosen again when the lists are rebuilt (a
+/// pass over the particles that cost as much as a sixth of the pair loop when taken at
+/// every step); between builds the work moves by a few particles at most. Any blocks
+/// give the same bits (`pairwise_block`), so this sets the speed alone.
+#[derive(Clone, Debug, Default)]
+pub(super) struct PairBlocks {
+    /// First particle of each block (the first 0).
+    starts: Vec<usize>,
+    /// The lists' build, particle count and block count the blocks were chosen for.
+    chosen_for: Option<(u64, usize, usize)>,
+}
+
+impl PairBlocks {
+    fn starts<const D: usize>(
+        &mut self,
+        lists: &NeighbourLists,
+        scheme: &SchemeConfig,
+        set: &InteractionSet<D>,
+        n: usize,
+        count: usize,
+    ) -> &[usize] {
+        let key = Some((lists.build_number(), n, count));
+        if self.chosen_for != key {
+            balanced_starts(lists, scheme, set, n, count, &mut self.starts);
+            self.chosen_for = key;
+        }
+        &self.starts
+    }
+}
+
+/// The first particles of `count` blocks of the real particles `0..n` with about equal
+/// work (`PairBlocks`), into `starts`.
+fn balanced_starts<const D: usize>(
+    lists: &NeighbourLists,
+    scheme: &SchemeConfig,
+    set: &InteractionSet<D>,
+    n: usize,
+    count: usize,
+    starts: &mut Vec<usize>,
+) {
+    starts.clear();
+    starts.push(0);
+    if count <= 1 {
+        return;
+    }
+    let off = set.first_real;
+    let conduction = scheme.conduction.is_some();
+    let work = |i: usize| if conduction || set.active[off + i] { lists.count(off + i) + 1 } else { 1 };
+    let total: usize = (0..n).map(work).sum();
+    let mut done = 0;
+    for i in 0..n {
+        // Block k begins at the first particle whose preceding work reaches k/count of
+        // the total.
+        if done * count >= starts.len() * total && starts.len() < count && i > *starts.last().unwrap() {
+            starts.push(i);
+        }
+        done += work(i);
+    }
+}
+
+/// The pairwise loop over blocks of the real particles that begin at `starts`
+/// (increasing, the first 0), one task each.
 fn compute_pairwise_in_blocks<const D: usize, G: Geometry<D>>(
     geometry: &G,
     lists: &NeighbourLists,
     scheme: &SchemeConfig,
     set: &InteractionSet<D>,
     rates: &mut [Rates<D>],
-    block: usize,
+    starts: &[usize],
 ) -> RateTotals {
-    let none = RateTotals { pairs: 0, min_time_step: f64::INFINITY, first_non_finite: None };
     let n = rates.len();
-    rates
-        .par_chunks_mut(block)
-        .enumerate()
-        .map(|(k, out)| pairwise_block(geometry, lists, scheme, set, n, k * block, out))
-        .reduce(|| none, RateTotals::merge)
+    in_blocks(geometry, lists, scheme, set, n, rates, starts, 0)
+}
+
+/// The blocks of `starts` over `out`, the rates of particles `first ..`: split in two
+/// halves of blocks run side by side (`rayon::join`) down to single blocks.
+#[allow(clippy::too_many_arguments)]
+fn in_blocks<const D: usize, G: Geometry<D>>(
+    geometry: &G,
+    lists: &NeighbourLists,
+    scheme: &SchemeConfig,
+    set: &InteractionSet<D>,
+    n: usize,
+    out: &mut [Rates<D>],
+    starts: &[usize],
+    first: usize,
+) -> RateTotals {
+    if starts.len() <= 1 {
+        return pairwise_block(geometry, lists, scheme, set, n, first, out);
+    }
+    let (left, right) = starts.split_at(starts.len() / 2);
+    let (out_left, out_right) = out.split_at_mut(right[0] - first);
+    let (a, b) = rayon::join(
+        || in_blocks(geometry, lists, scheme, set, n, out_left, left, first),
+        || in_blocks(geometry, lists, scheme, set, n, out_right, right, right[0]),
+    );
+    RateTotals::merge(a, b)
 }
 
 /// The pairwise loop over the real particles `start .. start + out.len()` of `n`,
@@ -646,17 +736,53 @@ mod tests {
             let mut lists = NeighbourLists::default();
             lists.build(&sim.search, &sim.set.x, &sim.set.h, sim.set.first_real, n, half);
             let mut one = vec![Rates::default(); n];
-            let t1 = compute_pairwise_in_blocks(&sim.geometry, &lists, &sim.scheme, &sim.set, &mut one, n);
-            for block in [1, 2, 7, 64, 299] {
+            let t1 = compute_pairwise_in_blocks(&sim.geometry, &lists, &sim.scheme, &sim.set, &mut one, &[0]);
+            let uneven = vec![0, 1, 3, 40, 41, 200, 299];
+            let mut balanced = Vec::new();
+            balanced_starts(&lists, &sim.scheme, &sim.set, n, 3, &mut balanced);
+            assert_eq!(balanced.len(), 3, "three blocks");
+            let equal = |block: usize| (0..n).step_by(block).collect::<Vec<_>>();
+            for starts in [equal(1), equal(2), equal(7), equal(64), equal(299), uneven.clone(), balanced.clone()] {
                 let mut many = vec![Rates::default(); n];
-                let t = compute_pairwise_in_blocks(&sim.geometry, &lists, &sim.scheme, &sim.set, &mut many, block);
-                assert_eq!(bits(&many), bits(&one), "block {block}, half lists {half}, shells {shell}");
+                let t = compute_pairwise_in_blocks(&sim.geometry, &lists, &sim.scheme, &sim.set, &mut many, &starts);
+                assert_eq!(bits(&many), bits(&one), "blocks at {starts:?}, half lists {half}, shells {shell}");
                 assert_eq!((t.pairs, t.min_time_step.to_bits()), (t1.pairs, t1.min_time_step.to_bits()));
             }
         }
         for half in [true, false] {
             check(Planar::new(CubicSpline), false, half);
             check(Spherical, true, half);
+        }
+    }
+
+    /// Contract: the blocks of the 1D pairwise loop share the pair work, not the
+    /// particles: on a state whose last fifth is at rest (its pairs skipped), the work
+    /// of each of 2 and 3 blocks (`balanced_starts`' measure) is within one particle's
+    /// largest work of the mean. Reference: the total work divided by the blocks.
+    #[test]
+    fn pairwise_blocks_share_the_work_of_a_state_partly_at_rest() {
+        let n = 300;
+        let mut sim = mirrored(Spherical, SchemeConfig::default(), vec![gas()], rough_state(n, true));
+        sim.evaluate().unwrap();
+        let mut lists = NeighbourLists::default();
+        lists.build(&sim.search, &sim.set.x, &sim.set.h, sim.set.first_real, n, true);
+        let off = sim.set.first_real;
+        let work = |i: usize| if sim.set.active[off + i] { lists.of(off + i).len() + 1 } else { 1 };
+        let mut starts = Vec::new();
+        let largest = (0..n).map(work).max().unwrap();
+        let total: usize = (0..n).map(work).sum();
+        for blocks in [2, 3] {
+            balanced_starts(&lists, &sim.scheme, &sim.set, n, blocks, &mut starts);
+            assert_eq!(starts.len(), blocks);
+            for (k, &s) in starts.iter().enumerate() {
+                let end = starts.get(k + 1).copied().unwrap_or(n);
+                let w: usize = (s..end).map(work).sum();
+                let mean = total as f64 / blocks as f64;
+                assert!((w as f64 - mean).abs() <= largest as f64, "{blocks} blocks: block {k} has {w}, mean {mean}");
+            }
+            // Equal counts would not do: the working particles come first, so the first
+            // block holds fewer of them.
+            assert!(starts[1] < n / blocks, "{blocks} blocks at {starts:?}");
         }
     }
 

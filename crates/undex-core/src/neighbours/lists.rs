@@ -35,6 +35,8 @@ pub struct NeighbourLists {
     /// running maximum (`first_reaching`). 1D only: the pairwise loop that needs it
     /// runs only in 1D.
     reach: Vec<u32>,
+    /// How many times the lists have been built.
+    builds: u64,
 }
 
 impl NeighbourLists {
@@ -52,6 +54,7 @@ impl NeighbourLists {
         half: bool,
     ) {
         self.offset = offset;
+        self.builds += 1;
         self.counts.clear();
         self.counts.resize(n, 0);
         self.starts.clear();
@@ -135,6 +138,18 @@ impl NeighbourLists {
         let i = a - self.offset;
         let s = self.starts[i] as usize;
         &self.chunks[i / CHUNK][s..s + self.counts[i] as usize]
+    }
+
+    /// Number of neighbours of set entry `a` (which must be in the built range).
+    #[inline(always)]
+    pub fn count(&self, a: usize) -> usize {
+        self.counts[a - self.offset] as usize
+    }
+
+    /// How many times these lists have been built: what was derived from one build
+    /// (such as the pair loop's blocks) is known stale when it changes.
+    pub fn build_number(&self) -> u64 {
+        self.builds
     }
 
     /// Bytes held by the buffers.
