@@ -24,6 +24,7 @@ pub mod particles;
 mod quadrature;
 pub mod reference;
 mod root_finding;
+pub mod threads;
 pub mod vector;
 pub mod viscosity;
 

@@ -453,6 +453,44 @@ fn one_and_two_threads_give_identical_bits() {
     assert_eq!(one_d(1), one_d(2), "1D Sod, 40 500 particles");
 }
 
+/// Contract: the same for a 1D run below `PARALLEL_THRESHOLD`, whose pairwise loop runs
+/// in blocks chosen by the pair work (`rates::PairBlocks`): a hot gas on the left third
+/// of the tube drives a shock into gas at rest without pressure on the right, whose
+/// pairs are skipped, so the blocks are far from equal counts and move as the shock
+/// runs. Stepped with `advance_to`, which keeps the second worker awake
+/// (`threads::KeepAwake`). Tolerance: none (bits).
+#[test]
+fn one_and_two_threads_give_identical_bits_in_a_small_1d_run_partly_at_rest() {
+    let _guard = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    let n = 3000;
+    let particles: Vec<InitialParticle<1>> = (0..n)
+        .map(|i| {
+            let w = 1.0 / n as f64;
+            InitialParticle {
+                position: [-0.5 + (i as f64 + 0.5) * w],
+                velocity: [0.0],
+                density: 1.0,
+                specific_energy: if i < n / 3 { 2.5 } else { 0.0 },
+                mass: w,
+                material: 0,
+            }
+        })
+        .collect();
+    let one_d = |threads: usize| {
+        rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(|| {
+            let mut s = gas_tube(SchemeConfig::default(), &particles);
+            let steps = s.advance_to(0.05).expect("healthy run");
+            assert!(steps > 100, "{steps} steps");
+            s.evaluate().expect("healthy run");
+            (s.state.position.clone(), s.state.half.clone(), s.current().to_vec(), s.rates().to_vec())
+        })
+    };
+    let (one, two) = (one_d(1), one_d(2));
+    // The shock has not reached the far end: part of the gas is still at rest.
+    assert!(one.2.iter().any(|f| f.pressure == 0.0) && one.2.iter().any(|f| f.pressure > 0.0));
+    assert!(one == two, "1D tube partly at rest, {n} particles");
+}
+
 /// Contract: the same in 3D, where the pair loop runs in fixed blocks of particles, the
 /// lists are kept between rebuilds and each rebuild reorders the particles: 18³ = 5832
 /// particles (two blocks), 30 steps with several rebuilds. Tolerance: none (bits).

@@ -93,6 +93,7 @@ fn step_loop<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>>(
     let builds0 = sim.neighbour_list_builds();
     let phases0 = sim.phase_times();
     let t = Instant::now();
+    let _awake = undex_core::threads::KeepAwake::new();
     for _ in 0..steps {
         let dt = sim.evaluate().map_err(|e| e.to_string())?;
         sim.advance(dt, None);

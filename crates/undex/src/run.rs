@@ -176,14 +176,14 @@ fn dispatch(
             run_with(case, s, out, opts, Planar::<3, _>::new(CubicSpline), CellList::<3>::default(), checkpoint)
         }
     };
-    match opts.threads {
-        Some(n) => rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build()
-            .map_err(|e| RunError(format!("cannot start {n} threads: {e}")))?
-            .install(work),
-        None => work(),
+    // The run goes on a worker of its own pool (the default: one thread per core), so
+    // that the step loop can keep the pool's other workers awake (`threads::KeepAwake`).
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = opts.threads {
+        pool = pool.num_threads(n);
     }
+    let threads = opts.threads.map_or_else(|| "the default number of".to_string(), |n| n.to_string());
+    pool.build().map_err(|e| RunError(format!("cannot start {threads} threads: {e}")))?.install(work)
 }
 
 /// Mass, x momentum, kinetic and internal energy, then the other momentum components
@@ -554,6 +554,7 @@ fn step_loop<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>>(
     let mut last_checkpoint = (sim.step(), sim.time());
     let mut checkpoint = None;
     let mut sampled = false;
+    let _awake = undex_core::threads::KeepAwake::new();
     let status = loop {
         if let Err(f) = sim.evaluate() {
             break RunStatus::Failed(f);

@@ -29,6 +29,7 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
     /// is the one whose evaluation failed.
     pub fn advance_to(&mut self, target: f64) -> Result<u64, Failure> {
         let mut steps = 0;
+        let _awake = crate::threads::KeepAwake::new();
         while self.time() < target {
             self.evaluate()?;
             self.step_towards(target);
