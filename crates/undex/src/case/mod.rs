@@ -10,6 +10,7 @@ mod outputs;
 pub mod schema;
 mod scheme;
 pub mod shape;
+pub mod shells;
 pub mod space;
 pub mod velocity;
 

@@ -353,7 +353,8 @@ pub struct RegionSpec {
     pub particles: Option<u64>,
     /// … or uniform spacing of about this size \[m\] (in 2D/3D the lattice spacing) …
     pub spacing_m: Option<f64>,
-    /// … or (1D) spacing growing geometrically away from one end.
+    /// … or (1D, and 2D/3D with `lattice = "shells"`: the shells' radial widths)
+    /// spacing growing geometrically away from one end.
     pub grading: Option<GradingSpec>,
     /// 2D/3D: the lattice that fills the shape (default square in 2D, cubic in 3D).
     pub lattice: Option<LatticeKind>,
@@ -442,7 +443,10 @@ pub enum ShapeKind {
 /// The lattice of a 2D or 3D region: "square" (2D) or "cubic" (3D), one site per cell
 /// (`case/shape.rs`); "hexagonal" (2D) or "fcc" (3D, face-centred cubic), close-packed
 /// (`case/lattice.rs`). The same `spacing_m` gives every lattice the volume per site
-/// `spacing_m`^D.
+/// `spacing_m`^D. "shells" (2D and 3D, a ball or disc region only): concentric shells
+/// around the shape's centre, radial widths by `spacing_m` or `[region.grading]` (the 1D
+/// rule, from the inner radius outwards), cells of about the shell's width along it
+/// (`case/shells.rs`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum LatticeKind {
@@ -450,6 +454,7 @@ pub enum LatticeKind {
     Hexagonal,
     Cubic,
     Fcc,
+    Shells,
 }
 
 impl LatticeKind {
@@ -460,6 +465,7 @@ impl LatticeKind {
             LatticeKind::Hexagonal => "hexagonal",
             LatticeKind::Cubic => "cubic",
             LatticeKind::Fcc => "fcc",
+            LatticeKind::Shells => "shells",
         }
     }
 }

@@ -177,6 +177,87 @@ fn check_plane_on_layers<const D: usize>(
     Ok(())
 }
 
+/// The spacing rule of shells region `i` (`case/shells.rs`), checked: a ball or disc,
+/// exactly one of `spacing_m` or `[region.grading]` (the 1D rule's checks), no
+/// `particles`. Returns the spacing for messages (`spacing_m` or the grading's first),
+/// the particle count bound and the field it comes from.
+fn shells_rule<const D: usize>(
+    ck: &Checker,
+    i: usize,
+    r: &RegionSpec,
+    sh: &Shape<D>,
+) -> Result<(f64, f64, String), InputError> {
+    let f = |k: &str| format!("region[{i}].{k}");
+    let Shape::Ball { radius, inner_radius, .. } = sh else {
+        return Err(ck.err(
+            &f("lattice"),
+            format!("\"shells\" are placed around a centre: the region's shape must be a ball (a disc in {D}D)"),
+        ));
+    };
+    if r.particles.is_some() {
+        return Err(ck.err(&f("particles"), "is a 1D rule; shells are spaced by spacing_m or [region.grading]"));
+    }
+    let (s, field) = match (r.spacing_m, &r.grading) {
+        (Some(s), None) => (ck.positive(&f("spacing_m"), s)?, f("spacing_m")),
+        (None, Some(g)) => {
+            ck.positive(&f("grading.first_spacing_m"), g.first_spacing_m)?;
+            ck.positive(&f("grading.max_spacing_m"), g.max_spacing_m)?;
+            ck.finite(&f("grading.growth"), g.growth)?;
+            if g.growth < 1.0 {
+                return Err(ck.err(
+                    &f("grading.growth"),
+                    format!("must be >= 1 (the shells widen away from the `from` end), got {}", g.growth),
+                ));
+            }
+            if g.max_spacing_m < g.first_spacing_m {
+                return Err(ck.err(&f("grading.max_spacing_m"), "must be >= first_spacing_m"));
+            }
+            (g.first_spacing_m, f("grading.first_spacing_m"))
+        }
+        _ => {
+            return Err(ck.err(
+                &format!("region[{i}]"),
+                "\"shells\" need exactly one of `spacing_m` (uniform shells) or a `[region.grading]` table (graded shells)",
+            ))
+        }
+    };
+    if s > radius - inner_radius {
+        return Err(ck.err(
+            &field,
+            format!("{s} m is wider than the region's radial extent {} m: it would hold no whole shell", radius - inner_radius),
+        ));
+    }
+    Ok((s, super::shells::site_count_bound::<D>(r, *inner_radius, *radius), field))
+}
+
+/// A symmetry plane that cuts a shells region must pass through its centre: the shells
+/// are mirror-symmetric about those planes only, so anywhere else particles would sit on
+/// or next to their mirror images.
+fn check_plane_through_shells<const D: usize>(
+    ck: &Checker,
+    field: &str,
+    axis: usize,
+    pos: f64,
+    spec: &CaseFile,
+    shapes: &[Shape<D>],
+) -> Result<(), InputError> {
+    for (i, (r, sh)) in spec.regions.iter().zip(shapes).enumerate() {
+        let (Some(LatticeKind::Shells), Shape::Ball { centre, radius, .. }) = (r.lattice, sh) else { continue };
+        let offset = (pos - centre[axis]).abs();
+        if offset < *radius && offset > 1e-12 * radius {
+            return Err(ck.err(
+                field,
+                format!(
+                    "{pos} m cuts region[{i}]'s shells off their centre ({} m along {}); a symmetry plane through shells must pass through their centre",
+                    centre[axis],
+                    ["x", "y", "z"][axis]
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Build the particle set of a D = 2 or 3 case; `region_material[i]` is the index in
 /// `materials` of region i's material.
 pub(super) fn build<const D: usize>(
@@ -204,6 +285,19 @@ pub(super) fn build<const D: usize>(
             if given {
                 return Err(ck.err(&f(key), format!("is for 1D regions; a {D}D region is a shape")));
             }
+        }
+        if r.lattice == Some(LatticeKind::Shells) {
+            let sh = shape::<D>(ck, i, r)?;
+            let (s, n, field) = shells_rule::<D>(ck, i, r, &sh)?;
+            estimated += n;
+            if n > largest.0 {
+                largest = (n, field);
+            }
+            velocity.push(super::velocity::region_velocity::<D>(ck, i, r.velocity_m_s.as_ref(), r.velocity.as_ref())?);
+            shapes.push(sh);
+            spacing.push(s);
+            packed.push(false);
+            continue;
         }
         for (key, given) in [("particles", r.particles.is_some()), ("grading", r.grading.is_some())] {
             if given {
@@ -236,16 +330,23 @@ pub(super) fn build<const D: usize>(
     for (i, r) in spec.regions.iter().enumerate() {
         let m_idx = region_material[i];
         let (density, specific_energy) = region_state(ck, i, r, &materials[m_idx], 0.0)?;
-        let (sites, cell_volume) = if packed[i] {
+        let (sites, volumes) = if let (Some(LatticeKind::Shells), Shape::Ball { centre, radius, inner_radius }) =
+            (r.lattice, &shapes[i])
+        {
+            super::shells::sites(r, centre, *inner_radius, *radius)
+        } else if packed[i] {
             let (sites, volume, l) = lattice::sites(&shapes[i], spacing[i]);
             layers[i] = Some(l);
-            (sites, volume)
+            let n = sites.len();
+            (sites, vec![volume; n])
         } else {
-            shapes[i].lattice(spacing[i])
+            let (sites, volume) = shapes[i].lattice(spacing[i]);
+            let n = sites.len();
+            (sites, vec![volume; n])
         };
-        let mass = density * cell_volume;
         let before = particles.len();
-        for p in sites {
+        for (p, cell_volume) in sites.into_iter().zip(volumes) {
+            let mass = density * cell_volume;
             if shapes[i + 1..].iter().any(|later| later.contains(&p)) {
                 continue;
             }
@@ -316,6 +417,7 @@ pub(super) fn build<const D: usize>(
         let pos = ck.finite(&f("position_m"), b.position_m.unwrap_or(end))?;
         if b.kind == BoundaryKind::Symmetry {
             check_plane_on_layers(ck, &f("position_m"), axis, pos, &particles, &region_of, &layers)?;
+            check_plane_through_shells(ck, &f("position_m"), axis, pos, spec, &shapes)?;
         }
         // A close-packed site within round-off of the plane is on it (`lattice.rs`).
         let on_plane = |p: &InitialParticle<D>, r: usize| {
