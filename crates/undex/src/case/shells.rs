@@ -61,8 +61,7 @@ pub fn sites<const D: usize>(
         for sign in 0..(1usize << D) {
             for (u, v) in &cells {
                 // orthant `sign`: bit k set mirrors axis k
-                let p: [f64; D] =
-                    std::array::from_fn(|a| centre[a] + if sign >> a & 1 == 1 { -u[a] } else { u[a] });
+                let p: [f64; D] = std::array::from_fn(|a| centre[a] + if sign >> a & 1 == 1 { -u[a] } else { u[a] });
                 points.push(p);
                 volumes.push(*v);
             }
@@ -92,7 +91,8 @@ pub fn shell_cells<const D: usize>(r_in: f64, r_out: f64) -> Vec<([f64; D], f64)
         let radial = (r_out.powi(3) - r_in.powi(3)) / 3.0;
         let dtheta = FRAC_PI_2 / bands as f64;
         for b in 0..bands {
-            let (c0, c1) = ((b as f64 * dtheta).cos(), if b + 1 == bands { 0.0 } else { ((b + 1) as f64 * dtheta).cos() });
+            let (c0, c1) =
+                ((b as f64 * dtheta).cos(), if b + 1 == bands { 0.0 } else { ((b + 1) as f64 * dtheta).cos() });
             let area = FRAC_PI_2 * mean * mean * (c0 - c1);
             let n = ((area / (width * width)).round() as usize).max(1);
             let dphi = FRAC_PI_2 / n as f64;
@@ -110,8 +110,8 @@ pub fn shell_cells<const D: usize>(r_in: f64, r_out: f64) -> Vec<([f64; D], f64)
 }
 
 /// Upper bound on the number of particles of the full ball, computed shell by shell from
-/// the spacing rule without allocating (`f64::INFINITY` past `MAX_SHELLS` shells): about
-/// 1.1 × the sphere's (circle's) measure over Δ^(D−1), plus 2^D per shell.
+/// the spacing rule without allocating (extrapolated past `MAX_SHELLS` shells): about
+/// 1.1 × the sphere's (circle's) measure over (Δ/2)^(D−1), plus 2^D per shell.
 pub fn site_count_bound<const D: usize>(region: &RegionSpec, inner: f64, outer: f64) -> f64 {
     let length = outer - inner;
     // the widths before the common scaling, which shrinks them by less than a factor 2
@@ -124,7 +124,8 @@ pub fn site_count_bound<const D: usize>(region: &RegionSpec, inner: f64, outer: 
     while r < length {
         shells += 1.0;
         if shells > MAX_SHELLS {
-            return f64::INFINITY;
+            // far too many to run: the count so far, extrapolated over the rest
+            return count * length / r;
         }
         // the shell's outer radius, from whichever end the widths grow
         let radius = if outward { inner + r + w } else { outer - r };

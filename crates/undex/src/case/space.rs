@@ -191,7 +191,7 @@ fn shells_rule<const D: usize>(
     let Shape::Ball { radius, inner_radius, .. } = sh else {
         return Err(ck.err(
             &f("lattice"),
-            format!("\"shells\" are placed around a centre: the region's shape must be a ball (a disc in {D}D)"),
+            "\"shells\" are placed around a centre: the region's shape must be a ball (a disc in 2D)",
         ));
     };
     if r.particles.is_some() {
@@ -214,17 +214,17 @@ fn shells_rule<const D: usize>(
             }
             (g.first_spacing_m, f("grading.first_spacing_m"))
         }
-        _ => {
-            return Err(ck.err(
-                &format!("region[{i}]"),
-                "\"shells\" need exactly one of `spacing_m` (uniform shells) or a `[region.grading]` table (graded shells)",
-            ))
-        }
+        _ => return Err(ck.err(
+            &format!("region[{i}]"),
+            "\"shells\" need exactly one of `spacing_m` (uniform shells) or a `[region.grading]` table (graded shells)",
+        )),
     };
     if s > radius - inner_radius {
         return Err(ck.err(
             &field,
-            format!("{s} m is wider than the region's radial extent {} m: it would hold no whole shell", radius - inner_radius),
+            format!(
+                "{s} m is wider than the region's radial extent radius_m − inner_radius_m = {radius} − {inner_radius} m: it would hold no whole shell"
+            ),
         ));
     }
     Ok((s, super::shells::site_count_bound::<D>(r, *inner_radius, *radius), field))
