@@ -286,3 +286,54 @@ position_m = 0.0
     );
     assert!(pair >= 0.85 && mirror >= 0.85, "closest approach {pair}, {mirror}");
 }
+
+/// The 137 kg TNT octant on graded shells at the case's resolution (a/8 in the charge,
+/// 4 % growth: 8,173 particles, 229 steps, 17 s on one thread). Reference: the 1D
+/// spherical run of `cases/liu2003/tnt_sphere_137kg` (its README: 956 MPa at R/a = 2.5,
+/// 277 MPa at R/a = 5, real model). Measure: the largest pressure at each fixed gauge
+/// (every step). Measured: 527 / 543 MPa (axis / diagonal) at R/a = 2.5, 156 / 159 MPa at
+/// R/a = 5, −44 % and −43 % against 1D; the deficit is resolution: it falls to −33 % and
+/// −28 % at a/12, −26 % and −20 % at a/16 (orders 0.7–0.8 and 1.1, the case's README and
+/// docs/validation.md §12.3), so at this resolution only coarse bounds hold. Tolerances:
+/// each R/a = 5 peak within [0.5, 1.05] × 277 MPa and each R/a = 2.5 peak within
+/// [0.5, 1.05] × 956 MPa (a lost detonation, a wrong charge mass or a placement with holes
+/// moves them far outside; the coarse run's is 0.56–0.57); the axis and diagonal gauges,
+/// equal in the spherically symmetric problem, within 5 % of each other (measured 3.0 %
+/// and 1.9 %); energy conserved to 1e-3 (measured 3.3e-4).
+#[test]
+fn the_graded_tnt_octant_reaches_the_gauges_as_its_resolution_allows() {
+    let out = temp_dir("graded-tnt-octant");
+    let o = undex()
+        .arg("run")
+        .arg(case(GRADED_3D))
+        .arg("--out")
+        .arg(&out)
+        .args(["--force", "-q", "--no-figures", "--threads", "1"])
+        .output()
+        .expect("the undex binary runs");
+    assert_ok(&o, "graded TNT octant");
+    let (_, gauges) = gauge_columns(&out);
+    let s = summary(&out);
+    let _ = std::fs::remove_dir_all(&out);
+    let peak = |name: &str| -> f64 {
+        let (_, p) = gauges.iter().find(|(n, _)| n.starts_with(name)).unwrap_or_else(|| panic!("no gauge {name}"));
+        p.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+    };
+    for (distance, reference) in [("R/a=2.5", 956e6), ("R/a=5", 277e6)] {
+        let (axis, diagonal) = (peak(&format!("{distance} axis")), peak(&format!("{distance} diagonal")));
+        eprintln!(
+            "{distance}: axis {:.0} MPa, diagonal {:.0} MPa ({:+.1} %, {:+.1} % against 1D {:.0} MPa)",
+            axis / 1e6,
+            diagonal / 1e6,
+            100.0 * (axis / reference - 1.0),
+            100.0 * (diagonal / reference - 1.0),
+            reference / 1e6
+        );
+        for p in [axis, diagonal] {
+            assert!(p > 0.5 * reference && p < 1.05 * reference, "{distance}: peak {p} Pa against {reference} Pa");
+        }
+        assert!((axis / diagonal - 1.0).abs() < 0.05, "{distance}: axis {axis} Pa, diagonal {diagonal} Pa");
+    }
+    let de = s["conservation"]["relative_energy_change"].as_f64().unwrap();
+    assert!(de.abs() < 1e-3, "energy change {de}");
+}

@@ -38,7 +38,7 @@ use super::line::cell_widths;
 use super::schema::{RegionSpec, Side};
 use std::f64::consts::{FRAC_PI_2, PI};
 
-/// The most shells a region may have (the estimate refuses more before allocating).
+/// Past this many shells the particle count estimate stops counting and extrapolates.
 pub const MAX_SHELLS: f64 = 1e7;
 
 /// The particle positions \[m\] and volumes \[m^D\] of the full ball (or disc) of centre
@@ -61,7 +61,7 @@ pub fn sites<const D: usize>(
         for sign in 0..(1usize << D) {
             for (u, v) in &cells {
                 // orthant `sign`: bit k set mirrors axis k
-                let p: [f64; D] = std::array::from_fn(|a| centre[a] + if sign >> a & 1 == 1 { -u[a] } else { u[a] });
+                let p: [f64; D] = std::array::from_fn(|a| centre[a] + if (sign >> a) & 1 == 1 { -u[a] } else { u[a] });
                 points.push(p);
                 volumes.push(*v);
             }
