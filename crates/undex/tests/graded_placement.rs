@@ -297,9 +297,9 @@ position_m = 0.0
 /// docs/validation.md §12.3), so at this resolution only coarse bounds hold. Tolerances:
 /// each R/a = 5 peak within [0.5, 1.05] × 277 MPa and each R/a = 2.5 peak within
 /// [0.5, 1.05] × 956 MPa (a lost detonation, a wrong charge mass or a placement with holes
-/// moves them far outside; the coarse run's is 0.56–0.57); the axis and diagonal gauges,
+/// moves them far outside; the coarse run's are 0.55–0.57); the axis and diagonal gauges,
 /// equal in the spherically symmetric problem, within 5 % of each other (measured 3.0 %
-/// and 1.9 %); energy conserved to 1e-3 (measured 3.3e-4).
+/// and 1.7 %); energy conserved to 1e-3 (measured 3.3e-4).
 #[test]
 fn the_graded_tnt_octant_reaches_the_gauges_as_its_resolution_allows() {
     let out = temp_dir("graded-tnt-octant");
@@ -336,4 +336,59 @@ fn the_graded_tnt_octant_reaches_the_gauges_as_its_resolution_allows() {
     }
     let de = s["conservation"]["relative_energy_change"].as_f64().unwrap();
     assert!(de.abs() < 1e-3, "energy change {de}");
+}
+
+/// Graded rings in r–z (`geometry = "axisymmetric"`, the centre on the axis): a water
+/// ball of radius 1 m graded from 0.02 m by 5 %. Reference: ρ (4/3) π R³ = 4188.79 kg.
+/// Measure: the initial mass (each particle the lattice rule's ring, 2π r ρ × its cell's
+/// area, r the particle's radius rather than the cell's centroid, so O((Δ/R)²) off).
+/// Tolerance 1e-3 (measured +5.2e-4).
+#[test]
+fn graded_rings_in_r_z_hold_the_mass_of_the_ball() {
+    let dir = temp_dir("shells-rz-case");
+    let path = dir.join("case.toml");
+    std::fs::write(
+        &path,
+        r#"
+[case]
+name = "shells_rz"
+dimension = 2
+geometry = "axisymmetric"
+
+[time]
+end_s = 1e-9
+
+[[region]]
+material = "water_liu2003"
+shape = { kind = "ball", centre_m = [0.0, 0.0], radius_m = 1.0 }
+lattice = "shells"
+
+[region.grading]
+first_spacing_m = 0.02
+growth = 1.05
+max_spacing_m = 1.0
+
+[[boundary]]
+kind = "symmetry"
+axis = "x"
+side = "min"
+position_m = 0.0
+"#,
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let o = undex()
+        .arg("run")
+        .arg(&path)
+        .arg("--out")
+        .arg(&out)
+        .args(["--force", "-q", "--no-figures", "--threads", "1"])
+        .output()
+        .expect("the undex binary runs");
+    assert_ok(&o, "r–z shells");
+    let m = summary(&out)["conservation"]["initial"]["mass_kg"].as_f64().unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    let exact = 1000.0 * 4.0 / 3.0 * PI;
+    eprintln!("r–z: mass {m} kg vs {exact} kg ({:+.2e})", m / exact - 1.0);
+    assert!((m / exact - 1.0).abs() < 1e-3, "mass {m} vs {exact}");
 }
