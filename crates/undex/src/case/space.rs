@@ -1,8 +1,8 @@
 //! The particles of a 2D or 3D case (Cartesian; a 2D run is a slice of unit depth, or,
 //! with `geometry = "axisymmetric"`, the r–z half-plane of rings, x = r ≥ 0, y = z):
-//! regions as shapes filled with a square or cubic lattice (`shape.rs`) or a close-packed
-//! one (`lattice.rs`), later regions painted over earlier ones, symmetry planes on
-//! axis-aligned planes, gauges at points.
+//! regions as shapes filled with a square or cubic lattice (`shape.rs`), a close-packed
+//! one (`lattice.rs`) or graded shells around a ball's centre (`shells.rs`), later regions
+//! painted over earlier ones, symmetry planes on axis-aligned planes, gauges at points.
 //! An axisymmetric lattice particle at radius r has the mass of its ring, 2π r ρ Δr Δz.
 
 use super::build::{check_gauge_name, check_memory, detonation, region_state, Checker, Gauge, Setup};
