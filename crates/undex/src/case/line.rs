@@ -11,6 +11,24 @@ use undex_core::particles::InitialParticle;
 use undex_core::Bounds;
 
 /// Number of cells the grading law gives over length L, computed without allocating.
+/// The checks of a `[region.grading]` table of region `region` ("region[i]"), shared by
+/// the 1D line and the graded shells: positive spacings, growth ≥ 1, max ≥ first.
+pub(super) fn check_grading(ck: &Checker, region: &str, g: &GradingSpec) -> Result<(), InputError> {
+    let f = |k: &str| format!("{region}.grading.{k}");
+    ck.positive(&f("first_spacing_m"), g.first_spacing_m)?;
+    ck.positive(&f("max_spacing_m"), g.max_spacing_m)?;
+    ck.finite(&f("growth"), g.growth)?;
+    if g.growth < 1.0 {
+        return Err(
+            ck.err(&f("growth"), format!("must be >= 1 (spacing grows away from the `from` end), got {}", g.growth))
+        );
+    }
+    if g.max_spacing_m < g.first_spacing_m {
+        return Err(ck.err(&f("max_spacing_m"), "must be >= first_spacing_m"));
+    }
+    Ok(())
+}
+
 fn graded_count(g: &GradingSpec, length: f64) -> f64 {
     let (first, growth, max) = (g.first_spacing_m, g.growth, g.max_spacing_m);
     if growth <= 1.0 {
@@ -130,18 +148,7 @@ pub(super) fn build(
             (length / sp).round().max(1.0)
         } else {
             let g = r.grading.as_ref().unwrap();
-            ck.positive(&f("grading.first_spacing_m"), g.first_spacing_m)?;
-            ck.positive(&f("grading.max_spacing_m"), g.max_spacing_m)?;
-            ck.finite(&f("grading.growth"), g.growth)?;
-            if g.growth < 1.0 {
-                return Err(ck.err(
-                    &f("grading.growth"),
-                    format!("must be >= 1 (spacing grows away from the `from` end), got {}", g.growth),
-                ));
-            }
-            if g.max_spacing_m < g.first_spacing_m {
-                return Err(ck.err(&f("grading.max_spacing_m"), "must be >= first_spacing_m"));
-            }
+            check_grading(ck, &format!("region[{i}]"), g)?;
             graded_count(g, length)
         };
         estimated += n;

@@ -200,18 +200,7 @@ fn shells_rule<const D: usize>(
     let (s, field) = match (r.spacing_m, &r.grading) {
         (Some(s), None) => (ck.positive(&f("spacing_m"), s)?, f("spacing_m")),
         (None, Some(g)) => {
-            ck.positive(&f("grading.first_spacing_m"), g.first_spacing_m)?;
-            ck.positive(&f("grading.max_spacing_m"), g.max_spacing_m)?;
-            ck.finite(&f("grading.growth"), g.growth)?;
-            if g.growth < 1.0 {
-                return Err(ck.err(
-                    &f("grading.growth"),
-                    format!("must be >= 1 (the shells widen away from the `from` end), got {}", g.growth),
-                ));
-            }
-            if g.max_spacing_m < g.first_spacing_m {
-                return Err(ck.err(&f("grading.max_spacing_m"), "must be >= first_spacing_m"));
-            }
+            super::line::check_grading(ck, &format!("region[{i}]"), g)?;
             (g.first_spacing_m, f("grading.first_spacing_m"))
         }
         _ => return Err(ck.err(
