@@ -246,6 +246,9 @@ pub struct Simulation<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> {
     pair_count: u64,
     /// 1D: the outer end held at p∞, optionally absorbing (`boundary::OuterPressure`).
     outer: Option<OuterBoundary>,
+    /// A uniform body force per unit mass \[m/s²\] (gravity), added to every particle's
+    /// acceleration after the pair sums; zero (off) unless `set_body_acceleration`.
+    body_acceleration: [f64; D],
 }
 
 /// The outer pressure boundary of a run and the work it has done.
@@ -354,7 +357,23 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
             times: PhaseTimes::default(),
             pair_count: 0,
             outer: None,
+            body_acceleration: [0.0; D],
         }
+    }
+
+    /// Add the uniform body acceleration `g` \[m/s²\] (e.g. gravity, [0, −9.81] in 2D)
+    /// to every particle's momentum rate, Dv/Dt = (pair sums) + g. It does work on the
+    /// particles that the energy totals (kinetic + internal) do not count: Σ m g·Δx, the
+    /// change of potential energy. A zero vector (the default) changes no bit.
+    pub fn set_body_acceleration(&mut self, g: [f64; D]) {
+        assert!(g.iter().all(|v| v.is_finite()), "the body acceleration must be finite");
+        self.body_acceleration = g;
+        self.evaluated = false;
+    }
+
+    /// The body acceleration \[m/s²\] (`set_body_acceleration`; zero without one).
+    pub fn body_acceleration(&self) -> [f64; D] {
+        self.body_acceleration
     }
 
     /// Hold the outer (largest-x) end of a 1D run at an external pressure, optionally
@@ -428,6 +447,19 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
         b.power = -p_b * flux;
         b.work += b.pending * b.power;
         b.pending = 0.0;
+    }
+
+    /// The body force's part of the rates (after the pair sums): + g on every particle.
+    fn body_force_rates(&mut self) {
+        let g = self.body_acceleration;
+        if g.iter().all(|&v| v == 0.0) {
+            return;
+        }
+        for r in &mut self.rates {
+            for k in 0..D {
+                r.acceleration[k] += g[k];
+            }
+        }
     }
 
     pub fn geometry(&self) -> &G {
@@ -547,6 +579,7 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
         }
         let totals = rates::compute(&self.geometry, &self.lists, &self.scheme, &self.set, &mut self.rates);
         self.outer_rates();
+        self.body_force_rates();
         lap(&mut self.times.rates, &mut clock);
         self.pair_count += totals.pairs;
         self.check_rates(&totals)?;
