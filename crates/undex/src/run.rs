@@ -436,6 +436,9 @@ pub fn case_simulation<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>>(
     if let Some(outer) = setup.outer_pressure {
         sim.set_outer_pressure(outer);
     }
+    if let Some(surface) = &case.spec.free_surface {
+        sim.set_body_acceleration(surface.body_acceleration::<D>());
+    }
     sim
 }
 

@@ -16,6 +16,7 @@ pub mod sedov;
 pub mod shock_wall;
 pub mod slab;
 pub mod sod;
+pub mod surface_cutoff;
 pub mod underwater;
 pub mod wall_reflection;
 
@@ -40,6 +41,7 @@ pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Option<Val
         AnalysisKind::Bubble => bubble::analyse(case, dir, record).map(value),
         AnalysisKind::WallReflection => wall_reflection::analyse(case, dir, record).map(value),
         AnalysisKind::Directivity => directivity::analyse(case, dir, record).map(value),
+        AnalysisKind::SurfaceCutoff => surface_cutoff::analyse(case, dir, record).map(value),
     };
     k.map(Some)
 }

@@ -589,6 +589,7 @@ pub fn build_case(path: &Path, text: String, file: CaseFile) -> Result<Case, Inp
     let mut warnings = Vec::new();
     let detonation_spec = check_detonation(&ck, spec, &region_material, &mut materials, &mut warnings)?;
     let ambient_pa = ambient_pressure(&ck, spec, &materials, &region_material)?;
+    super::hydrostatic::free_surface(&ck, spec, spec.case.dimension as usize)?;
     let (layout, gauges) = layout(&ck, spec, &materials, &region_material, detonation_spec, ambient_pa)?;
     if let Some(dt) = spec.output.gauge_interval_s {
         ck.non_negative("output.gauge_interval_s", dt)?;

@@ -217,7 +217,7 @@ const ENUMS: &[(&str, &str)] = &[
     ("geometry", "\"planar\", \"spherical\""),
     ("model", "\"real\", \"artificial\" (detonation); \"monaghan\", \"riemann\" (viscosity); \"none\", \"price2008\" (conduction)"),
     ("burn", "\"instant\", \"ramp\", \"ramp_beta\""),
-    ("kind", "\"symmetry\", \"free\", \"pressure\", \"non_reflecting\" (boundary); \"point\", \"plane\" (initiation); \"fixed\", \"lagrangian\" (gauge); \"sod\", \"slab_detonation\", \"underwater\", \"noh\", \"sedov\", \"shock_wall\", \"bubble\", \"wall_reflection\", \"directivity\" (analysis)"),
+    ("kind", "\"symmetry\", \"free\", \"pressure\", \"non_reflecting\" (boundary); \"point\", \"plane\" (initiation); \"fixed\", \"lagrangian\" (gauge); \"sod\", \"slab_detonation\", \"underwater\", \"noh\", \"sedov\", \"shock_wall\", \"bubble\", \"wall_reflection\", \"directivity\", \"surface_cutoff\" (analysis)"),
     ("side", "\"min\", \"max\""),
     ("from", "\"min\", \"max\""),
     ("density", "\"continuity\", \"summation\""),

@@ -3,6 +3,7 @@
 
 pub mod build;
 pub mod error;
+pub mod hydrostatic;
 pub mod lattice;
 pub mod line;
 pub mod load;

@@ -90,6 +90,7 @@ pub(super) fn check_analysis(
             | AnalysisKind::Sod
             | AnalysisKind::WallReflection
             | AnalysisKind::Directivity
+            | AnalysisKind::SurfaceCutoff
     );
     if spec.case.dimension > 1 && !any_dimension {
         return Err(ck.err(
@@ -132,8 +133,21 @@ pub(super) fn check_analysis(
                 ));
             }
         }
+    } else if a.kind == AnalysisKind::SurfaceCutoff {
+        if spec.free_surface.is_none() || spec.case.dimension == 1 {
+            return Err(ck.err("analysis.kind", "\"surface_cutoff\" needs a 2D or 3D case with [free_surface]"));
+        }
+        if gauges.is_empty() {
+            return Err(ck.err("analysis.kind", "\"surface_cutoff\" reads the gauges: add [[gauge]] entries"));
+        }
+        if let Some(c) = &a.centre_m {
+            match spec.case.dimension {
+                2 => ck.vector::<2>("analysis.centre_m", c).map(|_| ())?,
+                _ => ck.vector::<3>("analysis.centre_m", c).map(|_| ())?,
+            }
+        }
     } else if a.centre_m.is_some() {
-        return Err(ck.err("analysis.centre_m", "is a key of the \"directivity\" analysis only"));
+        return Err(ck.err("analysis.centre_m", "is a key of the \"directivity\" and \"surface_cutoff\" analyses only"));
     }
     if a.kind == AnalysisKind::WallReflection {
         if ambient_pa != 0.0 {

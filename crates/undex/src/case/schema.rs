@@ -29,6 +29,8 @@ pub struct CaseFile {
     pub domain: DomainSpec,
     /// The ambient pressure of the water (a charge at depth).
     pub ambient: Option<AmbientSpec>,
+    /// 2D/3D: water at rest under gravity below a free surface (a charge at depth).
+    pub free_surface: Option<FreeSurfaceSpec>,
     #[serde(default)]
     pub output: OutputSpec,
     pub analysis: Option<AnalysisSpec>,
@@ -636,6 +638,25 @@ pub struct AmbientSpec {
     pub atmosphere_pa: Option<f64>,
 }
 
+/// `[free_surface]` (2D/3D): the water lies at rest below the plane y = `height_m` (2D;
+/// z in 3D: the last axis is up), the free surface, under gravity g along −y. The water's
+/// pressures are gauge pressures, above the atmosphere: its EOS's zero-pressure reference
+/// state (ρ0) is the water at the surface, p_atm, and the free SPH surface, with nothing
+/// above it, is at p = 0, i.e. at p_atm (`case/hydrostatic.rs`). Regions that give no
+/// state of their own (no density, pressure or energy) of a material with a zero-pressure
+/// reference state (water) start hydrostatic, p = ∫ ρ(p) g dd at depth d below the
+/// surface, ρ on the EOS isentrope through the reference state; explosives keep theirs.
+/// Every particle carries the body force −g.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FreeSurfaceSpec {
+    /// The height of the free surface along the last axis \[m\]: no water above it.
+    pub height_m: f64,
+    /// g \[m/s²\] (default 9.80665, the standard gravity; 0 leaves the water uniform at
+    /// p = 0 and without a body force).
+    pub gravity_m_s2: Option<f64>,
+}
+
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DomainSpec {
@@ -702,7 +723,7 @@ fn yes() -> bool {
 #[serde(deny_unknown_fields)]
 pub struct AnalysisSpec {
     /// "sod", "slab_detonation", "underwater", "noh", "sedov", "shock_wall", "bubble",
-    /// "wall_reflection", "directivity".
+    /// "wall_reflection", "directivity", "surface_cutoff".
     pub kind: AnalysisKind,
     /// Charge size a \[m\] (slab length or sphere radius) for R/a, when not implied.
     pub charge_size_m: Option<f64>,
@@ -715,7 +736,7 @@ pub struct AnalysisSpec {
     pub incident_gauge: Option<String>,
     pub wall_gauge: Option<String>,
     /// Directivity: the charge centre the gauges' distances and polar angles are taken
-    /// from \[m\] (D numbers; default the origin).
+    /// from \[m\] (D numbers; default the origin); surface cut-off: the charge centre.
     pub centre_m: Option<Vec<f64>>,
 }
 
@@ -734,4 +755,7 @@ pub enum AnalysisKind {
     WallReflection,
     /// 2D/3D: peaks against the polar angle at fixed distances from the charge centre.
     Directivity,
+    /// 2D/3D with `[free_surface]`: each gauge's surface cut-off time against image-source
+    /// theory, and the cavitated water (`analysis/surface_cutoff.rs`).
+    SurfaceCutoff,
 }

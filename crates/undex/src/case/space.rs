@@ -269,6 +269,9 @@ pub(super) fn build<const D: usize>(
             ));
         }
     }
+    if let Some(surface) = super::hydrostatic::free_surface(ck, spec, D)? {
+        super::hydrostatic::apply(ck, &surface, spec, materials, region_material, &mut particles, &region_of)?;
+    }
     // the regions' bounding box
     let mut extent = Bounds { min: [f64::INFINITY; D], max: [f64::NEG_INFINITY; D] };
     for sh in &shapes {

@@ -1,0 +1,203 @@
+//! `[free_surface]` (2D/3D): water at rest under gravity below a free surface.
+//!
+//! **Pressure reference.** The water's EOS has p = 0 at its reference density ρ0; here
+//! that state is the water at the surface, at the atmosphere p_atm, so the pressures of the
+//! run are gauge pressures, p_abs = p + p_atm. The free SPH surface, with nothing above it,
+//! is then at p_atm exactly as a free surface at p = 0 is: a background pressure p_atm
+//! taken off every water pressure in the momentum equation (the standard subtraction of
+//! weakly compressible SPH, e.g. Monaghan 1994) does the same to the water, so the
+//! subtraction needs no change of the equations. The explosive's JWL pressure is absolute
+//! and is used as it stands: an error of p_atm against the products' pressure, under
+//! 1e-3 while they are above 0.1 GPa (the shock phase; not the bubble's late expansion).
+//! A cavitation floor at p_abs ≥ 0 is the material's `pressure_floor_pa = −p_atm`.
+//!
+//! **Hydrostatic state.** The water of each region that takes the ambient state starts
+//! at p(d) with dp/dd = ρ(p) g at depth d below the surface, p(0) = 0, ρ(p) on the EOS's
+//! isentrope through the reference state (`undex_core::eos::isentrope::state_at_pressure`),
+//! integrated row by row of the lattice (the midpoint rule between the depths of
+//! successive rows, from the surface). The particle's mass is ρ(p) times its cell: the
+//! compression is in the mass, the spacing stays the lattice's. Every particle, products
+//! included, carries the body force −g along the last axis
+//! (`undex_core::Simulation::set_body_acceleration`), which holds the column at rest.
+
+use super::build::Checker;
+use super::error::InputError;
+use super::schema::{CaseFile, FreeSurfaceSpec};
+use crate::materials::reference_density;
+use undex_core::material::Material;
+use undex_core::particles::InitialParticle;
+use undex_core::reference::bubble::STANDARD_GRAVITY;
+
+/// The free surface of a case: its height along the last axis \[m\] and g \[m/s²\].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FreeSurface {
+    pub height_m: f64,
+    pub gravity_m_s2: f64,
+}
+
+impl FreeSurface {
+    /// The body acceleration of a D-dimensional run: −g along the last axis.
+    pub fn body_acceleration<const D: usize>(&self) -> [f64; D] {
+        std::array::from_fn(|k| if k + 1 == D { -self.gravity_m_s2 } else { 0.0 })
+    }
+}
+
+impl FreeSurfaceSpec {
+    /// The body acceleration of a D-dimensional run \[m/s²\]: −g along the last axis
+    /// (the section as checked by the case's build).
+    pub fn body_acceleration<const D: usize>(&self) -> [f64; D] {
+        let g = self.gravity_m_s2.unwrap_or(STANDARD_GRAVITY);
+        FreeSurface { height_m: self.height_m, gravity_m_s2: g }.body_acceleration()
+    }
+}
+
+/// The `[free_surface]` section of a D-dimensional case, checked (`None` without one).
+pub(super) fn free_surface(ck: &Checker, spec: &CaseFile, dimension: usize) -> Result<Option<FreeSurface>, InputError> {
+    let Some(FreeSurfaceSpec { height_m, gravity_m_s2 }) = &spec.free_surface else {
+        return Ok(None);
+    };
+    if dimension < 2 {
+        return Err(ck.err(
+            "free_surface",
+            "is for 2D and 3D cases (the last axis is up); a 1D case at depth takes [ambient] instead",
+        ));
+    }
+    let height_m = ck.finite("free_surface.height_m", *height_m)?;
+    let gravity_m_s2 = ck.non_negative("free_surface.gravity_m_s2", gravity_m_s2.unwrap_or(STANDARD_GRAVITY))?;
+    Ok(Some(FreeSurface { height_m, gravity_m_s2 }))
+}
+
+/// Whether region `r` of material `mat` takes the hydrostatic state (as `[ambient]`'s
+/// rule: water that gives no state of its own).
+fn takes_it(r: &super::schema::RegionSpec, mat: &Material) -> bool {
+    r.density_kg_m3.is_none()
+        && r.pressure_pa.is_none()
+        && r.specific_energy_j_kg.is_none()
+        && mat.explosive.is_none()
+        && mat.eos.liquid_reference_density().is_some()
+}
+
+/// Give the particles of the regions that take it the hydrostatic state below
+/// `surface` (module documentation); `region_of[k]` is particle k's region and
+/// `region_material[i]` the index of region i's material in `materials`. The particles
+/// hold their region's reference state when this is called.
+pub(super) fn apply<const D: usize>(
+    ck: &Checker,
+    surface: &FreeSurface,
+    spec: &CaseFile,
+    materials: &[Material],
+    region_material: &[usize],
+    particles: &mut [InitialParticle<D>],
+    region_of: &[usize],
+) -> Result<(), InputError> {
+    let takers: Vec<bool> =
+        spec.regions.iter().enumerate().map(|(i, r)| takes_it(r, &materials[region_material[i]])).collect();
+    if !takers.iter().any(|&t| t) {
+        return Err(ck.err(
+            "free_surface",
+            "no region takes the hydrostatic state: it applies to water regions that give no density_kg_m3, \
+             pressure_pa or specific_energy_j_kg",
+        ));
+    }
+    let up = D - 1;
+    for (i, _) in spec.regions.iter().enumerate().filter(|&(i, _)| takers[i]) {
+        let mat = &materials[region_material[i]];
+        let rho0 = reference_density(mat).expect("water has a reference density");
+        let u0 = mat.eos.specific_energy(rho0, 0.0);
+        let state = |p: f64| {
+            undex_core::eos::isentrope::state_at_pressure(&mat.eos, rho0, u0, p)
+                .map_err(|e| ck.err("free_surface", format!("region[{i}] (material \"{}\"): {}", mat.name, e.message)))
+        };
+        // the depths of the region's rows, from the surface down
+        let mut depths: Vec<f64> = particles
+            .iter()
+            .zip(region_of)
+            .filter(|&(_, &r)| r == i)
+            .map(|(p, _)| surface.height_m - p.position[up])
+            .collect();
+        depths.sort_by(f64::total_cmp);
+        depths.dedup();
+        if depths[0] < 0.0 {
+            return Err(ck.err(
+                "free_surface.height_m",
+                format!(
+                    "region[{i}] (material \"{}\") reaches {} m above the free surface at {} m: the water must lie below it",
+                    mat.name, -depths[0], surface.height_m
+                ),
+            ));
+        }
+        // p(d) by the midpoint rule from the surface, row by row
+        let mut rows = Vec::with_capacity(depths.len());
+        let (mut d, mut p, mut rho) = (0.0, 0.0, rho0);
+        for &next in &depths {
+            let dd = next - d;
+            if dd > 0.0 {
+                let (rho_mid, _) = state(p + 0.5 * surface.gravity_m_s2 * rho * dd)?;
+                p += surface.gravity_m_s2 * rho_mid * dd;
+                (rho, _) = state(p)?;
+                d = next;
+            }
+            let (r, u) = state(p)?;
+            rows.push((next, r, u));
+        }
+        for (q, _) in particles.iter_mut().zip(region_of).filter(|&(_, &r)| r == i) {
+            let depth = surface.height_m - q.position[up];
+            let k = rows.partition_point(|row| row.0 < depth);
+            let (_, r, u) = rows[k];
+            q.mass *= r / q.density;
+            q.density = r;
+            q.specific_energy = u;
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Reference: for the linear EOS p = K (ρ/ρ0 − 1) (the polynomial water with
+    /// a2 = a3 = b0 = b1 = 0) dp/dd = ρ g has the closed form p = K (e^(g d ρ0/K) − 1);
+    /// the midpoint rule over 1 m rows is exact to O((g ρ0 Δd/K)²), ~1e-10 of p.
+    #[test]
+    fn a_column_of_linear_water_follows_the_closed_form() {
+        use undex_core::eos::{Eos, WaterPolynomial};
+        let k = 2.2e9;
+        let water = Material {
+            name: "w".into(),
+            eos: Eos::WaterPolynomial(WaterPolynomial {
+                a1: k,
+                a2: 0.0,
+                a3: 0.0,
+                b0: 0.0,
+                b1: 0.0,
+                rho0: 1000.0,
+                pressure_floor: None,
+            }),
+            explosive: None,
+        };
+        let text = "[case]\nname='c'\ndimension=2\n[time]\nend_s=1\n[[region]]\nmaterial='w'\n";
+        let spec: CaseFile = toml::from_str(text).unwrap();
+        let ck = Checker { path: std::path::Path::new("case.toml"), text };
+        let surface = FreeSurface { height_m: 0.0, gravity_m_s2: 9.80665 };
+        let mut particles: Vec<InitialParticle<2>> = (0..200)
+            .map(|j| InitialParticle {
+                position: [0.5, -(j as f64) - 0.5],
+                velocity: [0.0; 2],
+                density: 1000.0,
+                specific_energy: 0.0,
+                mass: 1000.0,
+                material: 0,
+            })
+            .collect();
+        let region_of = vec![0; particles.len()];
+        apply(&ck, &surface, &spec, &[water], &[0], &mut particles, &region_of).unwrap();
+        for q in &particles {
+            let d = -q.position[1];
+            let p = k * ((surface.gravity_m_s2 * d * 1000.0 / k).exp() - 1.0);
+            let p_sph = k * (q.density / 1000.0 - 1.0);
+            assert!((p_sph - p).abs() < 1e-8 * p, "d = {d}: {p_sph} against {p} Pa");
+            assert_eq!(q.mass, q.density);
+        }
+    }
+}
