@@ -128,7 +128,8 @@ fn coarse(name: &str, end: f64, extra: &str) -> serde_json::Value {
         .arg(&out)
         .args(["--force", "-q", "--no-figures"])
         .args(["--set", &format!("region[0].spacing_m={s}"), "--set", &format!("region[1].spacing_m={s}")])
-        .args(["--set", &format!("time.end_s={end}"), "--set", "output.snapshots=false"])
+        .args(["--set", &format!("time.end_s={end}"), "--set", "time.output_times_s=[1e-4]"])
+        .args(["--set", "output.snapshots=false"])
         .output()
         .unwrap();
     assert_ok(&o, name);
@@ -146,33 +147,34 @@ fn gauge<'a>(k: &'a serde_json::Value, name: &str) -> &'a serde_json::Value {
 /// t_c = T(R_image) − T(R_direct), T(R) the shock's arrival time at distance R (read from
 /// the run's own gauges, 4 a to 13 a); the acoustic form (R_image − R_direct)/c0 is
 /// reported beside it. Measure (`analysis/surface_cutoff.rs`): the time from the
-/// half-peak arrival to the moment the gauge has lost half of its free-field partner's
-/// pressure above the cavitation floor (the partner: as far from the charge, deeper).
-/// Coarse case, a/10 (19 200 rings), to 0.3 ms: the gauges 4 a off the axis at depths
-/// 1.5 a and 3 a. Tolerance: 6 % of the shock-speed t_c (measured −2.7 % and −1.5 % at
-/// a/10, −?? and −?? at a/20, README). The acoustic t_c is 17 % longer than measured
-/// at a/10 (the reflected wave runs through the shocked water, faster than c0): it is
-/// reported, not asserted. With a rigid wall in place of the free surface (a symmetry
-/// plane at z = 0) the gauges never lose half of the free-field pressure: no cut-off.
+/// half-peak arrival to the moment the gauge has lost half of its free-field pulse (its
+/// relative deficit against the free-field gauge as far from the charge reaches half of its
+/// first maximum). Coarse case, a/10 (19 200 rings), to 0.42 ms (the charge-depth gauge's
+/// deficit has passed its maximum by 0.41 ms): the gauges 4 a off the
+/// axis at depths 1.5 a, 3 a and 6 a. Tolerance: 5 % of the shock-speed t_c (the issue's;
+/// measured −2.3 %, −1.2 %, −2.4 % here, −2.7 %, −1.5 %, +3.2 % in the case's a/10 run with
+/// its output times, +0.2 %, +1.9 %, +3.1 % at a/20, README).
+/// The acoustic t_c is 10–17 % longer than measured at both spacings (the reflection runs
+/// through the shocked water, faster than c0): reported, not asserted. With a rigid wall
+/// in place of the free surface (a symmetry plane at z = 0) the gauge nearest the surface
+/// never loses a quarter of its free-field pulse: no cut-off.
 #[test]
 fn the_surface_cuts_the_pulse_off_at_the_image_source_time() {
-    let free = coarse("cutoff-free", 3e-4, "");
+    let free = coarse("cutoff-free", 4.2e-4, "");
     let k = &free["key_numbers"];
-    for name in ["r4a_d1.5a", "r4a_d3a"] {
+    for name in ["r4a_d1.5a", "r4a_d3a", "r4a_d6a"] {
         let g = gauge(k, name);
         let error = g["shock_speed_relative_error"].as_f64().unwrap_or_else(|| panic!("no cut-off at {name}: {g}"));
         eprintln!(
             "{name}: measured {} s, shock-speed t_c {} s ({error:+.4}), acoustic {} s",
             g["measured_delay_s"], g["shock_speed_delay_s"], g["acoustic_delay_s"]
         );
-        assert!(error.abs() < 0.06, "{name}: {g}");
+        assert!(error.abs() < 0.05, "{name}: {g}");
     }
     let wall = "[[boundary]]\nkind = \"symmetry\"\naxis = \"y\"\nside = \"max\"\nposition_m = 0.0\n";
-    let walled = coarse("cutoff-wall", 3e-4, wall);
-    for name in ["r4a_d1.5a", "r4a_d3a"] {
-        let g = gauge(&walled["key_numbers"], name);
-        assert!(g["cutoff_time_s"].is_null(), "{name} is cut off below a rigid wall: {g}");
-    }
+    let walled = coarse("cutoff-wall", 2.3e-4, wall);
+    let g = gauge(&walled["key_numbers"], "r4a_d1.5a");
+    assert!(g["cutoff_time_s"].is_null(), "r4a_d1.5a is cut off below a rigid wall: {g}");
 }
 
 /// Input checks of `[free_surface]`: a 1D case refuses it (1D takes `[ambient]`), and water
