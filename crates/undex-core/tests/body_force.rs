@@ -80,9 +80,9 @@ fn the_body_acceleration_is_added_to_every_particle_and_nothing_else_changes() {
     for ((p, z), h) in plain.rates().iter().zip(zero.rates()).zip(heavy.rates()) {
         assert_eq!(p.acceleration, z.acceleration);
         assert_eq!((p.density, p.specific_energy), (h.density, h.specific_energy));
-        for k in 0..2 {
+        for ((hk, pk), gk) in h.acceleration.iter().zip(p.acceleration).zip(G) {
             // round-off of one addition to a pair sum
-            assert!((h.acceleration[k] - p.acceleration[k] - G[k]).abs() <= 1e-15 * (p.acceleration[k].abs() + 10.0));
+            assert!((hk - pk - gk).abs() <= 1e-15 * (pk.abs() + 10.0));
         }
     }
 }

@@ -456,8 +456,8 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
             return;
         }
         for r in &mut self.rates {
-            for k in 0..D {
-                r.acceleration[k] += g[k];
+            for (a, gk) in r.acceleration.iter_mut().zip(g) {
+                *a += gk;
             }
         }
     }

@@ -248,17 +248,17 @@ pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<KeyNumbers
             let products: Vec<(f64, f64)> =
                 (0..p.x.len()).filter(|&i| p.material[i] != water.name).map(|i| (p.x[i], vertical[i])).collect();
             let mut at_interface = 0;
-            for i in 0..p.x.len() {
+            for (i, &z) in vertical.iter().enumerate() {
                 if p.pressure[i] > f + 1.0 || p.material[i] != water.name {
                     continue;
                 }
                 let reach = (2.0 * INTERFACE_SUPPORTS * p.smoothing_length[i]).powi(2);
-                if products.iter().any(|&(x, y)| (x - p.x[i]).powi(2) + (y - vertical[i]).powi(2) < reach) {
+                if products.iter().any(|&(x, y)| (x - p.x[i]).powi(2) + (y - z).powi(2) < reach) {
                     at_interface += 1;
                     continue;
                 }
                 n += 1;
-                let (r, depth) = (p.x[i].abs(), depth_of(vertical[i]));
+                let (r, depth) = (p.x[i].abs(), depth_of(z));
                 deepest = Some(deepest.map_or(depth, |v| v.max(depth)));
                 farthest = Some(farthest.map_or(r, |v| v.max(r)));
                 if let Some(b) = deepest_by_band.get_mut((r / band) as usize) {
