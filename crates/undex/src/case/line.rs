@@ -11,7 +11,7 @@ use undex_core::particles::InitialParticle;
 use undex_core::Bounds;
 
 /// Number of cells the grading law gives over length L, computed without allocating.
-/// The checks of a `[region.grading]` table of region `region` ("region[i]"), shared by
+/// The checks of a `[region.grading]` table of region `region` (`region[i]`), shared by
 /// the 1D line and the graded shells: positive spacings, growth ≥ 1, max ≥ first.
 pub(super) fn check_grading(ck: &Checker, region: &str, g: &GradingSpec) -> Result<(), InputError> {
     let f = |k: &str| format!("{region}.grading.{k}");
