@@ -324,7 +324,7 @@ fn check_region_state_fields(ck: &Checker, i: usize, r: &RegionSpec) -> Result<(
 /// `mat`, checked to have a real sound speed.
 /// Whether region `r` of material `mat` takes the ambient state: it gives no state of
 /// its own and its material's default state is the zero-pressure reference (water).
-fn takes_ambient(r: &RegionSpec, mat: &Material) -> bool {
+pub(super) fn takes_ambient(r: &RegionSpec, mat: &Material) -> bool {
     r.density_kg_m3.is_none()
         && r.pressure_pa.is_none()
         && r.specific_energy_j_kg.is_none()

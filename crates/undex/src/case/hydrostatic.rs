@@ -20,7 +20,7 @@
 //! included, carries the body force −g along the last axis
 //! (`undex_core::Simulation::set_body_acceleration`), which holds the column at rest.
 
-use super::build::Checker;
+use super::build::{takes_ambient, Checker};
 use super::error::InputError;
 use super::schema::{CaseFile, FreeSurfaceSpec};
 use crate::materials::reference_density;
@@ -35,25 +35,22 @@ pub struct FreeSurface {
     pub gravity_m_s2: f64,
 }
 
-impl FreeSurface {
-    /// The body acceleration of a D-dimensional run: −g along the last axis.
-    pub fn body_acceleration<const D: usize>(&self) -> [f64; D] {
-        std::array::from_fn(|k| if k + 1 == D { -self.gravity_m_s2 } else { 0.0 })
-    }
-}
-
 impl FreeSurfaceSpec {
+    /// g \[m/s²\]: as given, standard gravity by default.
+    pub fn gravity(&self) -> f64 {
+        self.gravity_m_s2.unwrap_or(STANDARD_GRAVITY)
+    }
+
     /// The body acceleration of a D-dimensional run \[m/s²\]: −g along the last axis
     /// (the section as checked by the case's build).
     pub fn body_acceleration<const D: usize>(&self) -> [f64; D] {
-        let g = self.gravity_m_s2.unwrap_or(STANDARD_GRAVITY);
-        FreeSurface { height_m: self.height_m, gravity_m_s2: g }.body_acceleration()
+        std::array::from_fn(|k| if k + 1 == D { -self.gravity() } else { 0.0 })
     }
 }
 
 /// The `[free_surface]` section of a D-dimensional case, checked (`None` without one).
 pub(super) fn free_surface(ck: &Checker, spec: &CaseFile, dimension: usize) -> Result<Option<FreeSurface>, InputError> {
-    let Some(FreeSurfaceSpec { height_m, gravity_m_s2 }) = &spec.free_surface else {
+    let Some(section) = &spec.free_surface else {
         return Ok(None);
     };
     if dimension < 2 {
@@ -62,19 +59,9 @@ pub(super) fn free_surface(ck: &Checker, spec: &CaseFile, dimension: usize) -> R
             "is for 2D and 3D cases (the last axis is up); a 1D case at depth takes [ambient] instead",
         ));
     }
-    let height_m = ck.finite("free_surface.height_m", *height_m)?;
-    let gravity_m_s2 = ck.non_negative("free_surface.gravity_m_s2", gravity_m_s2.unwrap_or(STANDARD_GRAVITY))?;
+    let height_m = ck.finite("free_surface.height_m", section.height_m)?;
+    let gravity_m_s2 = ck.non_negative("free_surface.gravity_m_s2", section.gravity())?;
     Ok(Some(FreeSurface { height_m, gravity_m_s2 }))
-}
-
-/// Whether region `r` of material `mat` takes the hydrostatic state (as `[ambient]`'s
-/// rule: water that gives no state of its own).
-fn takes_it(r: &super::schema::RegionSpec, mat: &Material) -> bool {
-    r.density_kg_m3.is_none()
-        && r.pressure_pa.is_none()
-        && r.specific_energy_j_kg.is_none()
-        && mat.explosive.is_none()
-        && mat.eos.liquid_reference_density().is_some()
 }
 
 /// Give the particles of the regions that take it the hydrostatic state below
@@ -91,7 +78,7 @@ pub(super) fn apply<const D: usize>(
     region_of: &[usize],
 ) -> Result<(), InputError> {
     let takers: Vec<bool> =
-        spec.regions.iter().enumerate().map(|(i, r)| takes_it(r, &materials[region_material[i]])).collect();
+        spec.regions.iter().enumerate().map(|(i, r)| takes_ambient(r, &materials[region_material[i]])).collect();
     if !takers.iter().any(|&t| t) {
         return Err(ck.err(
             "free_surface",
@@ -131,13 +118,17 @@ pub(super) fn apply<const D: usize>(
         let (mut d, mut p, mut rho) = (0.0, 0.0, rho0);
         for &next in &depths {
             let dd = next - d;
-            if dd > 0.0 {
+            let (r, u) = if dd > 0.0 {
                 let (rho_mid, _) = state(p + 0.5 * surface.gravity_m_s2 * rho * dd)?;
                 p += surface.gravity_m_s2 * rho_mid * dd;
-                (rho, _) = state(p)?;
                 d = next;
-            }
-            let (r, u) = state(p)?;
+                let row = state(p)?;
+                rho = row.0;
+                row
+            } else {
+                // a row on the surface itself
+                state(p)?
+            };
             rows.push((next, r, u));
         }
         for (q, _) in particles.iter_mut().zip(region_of).filter(|&(_, &r)| r == i) {
