@@ -4,7 +4,7 @@ reproduction of the 137 kg TNT sphere at a/40 and a count of the water rings wit
 specific internal energy.
 
     python3 scripts/rz_axis_rings.py case OUT.toml      # write the reduced case
-    undex run OUT.toml --out runs/rz_axis --no-figures  # ~20-50 s on 2 cores
+    undex run OUT.toml --out runs/rz_axis --no-figures  # ~20-60 s on 2 cores
     python3 scripts/rz_axis_rings.py count runs/rz_axis # per output time
 
 The reduced case is cases/verification/tnt_sphere_137kg_rz at one spacing a/40 =
