@@ -72,7 +72,7 @@ impl<const D: usize> CellList<D> {
     fn coords(&self, p: &[f64; D]) -> [isize; D] {
         let mut c = [0isize; D];
         for k in 0..D {
-            c[k] = ((p[k] - self.origin[k]) / self.cell_size).floor() as isize;
+            c[k] = floor_to_isize((p[k] - self.origin[k]) / self.cell_size);
         }
         c
     }
@@ -99,6 +99,14 @@ impl<const D: usize> CellList<D> {
     /// passes, and in which order, is unchanged.
     #[inline(always)]
     fn for_each_in_block<F: FnMut(usize)>(&self, p: &[f64; D], radius: impl Fn(f64) -> f64, mut f: F) {
+        self.for_each_row_in_block(p, radius, |run| run.for_each(&mut f));
+    }
+
+    /// The same, as runs of consecutive positions in `sorted` (one per row of cells
+    /// that can reach p), in increasing order: a caller can loop over a run's slices
+    /// of `sorted`, `sorted_x` and `sorted_h` without an index check per candidate.
+    #[inline(always)]
+    fn for_each_row_in_block<F: FnMut(std::ops::Range<usize>)>(&self, p: &[f64; D], radius: impl Fn(f64) -> f64, mut f: F) {
         let centre = self.coords(p);
         let (span, width) = (self.span, 2 * self.span + 1);
         let rows = (width as usize).pow(D as u32 - 1);
@@ -138,17 +146,15 @@ impl<const D: usize> CellList<D> {
             }
             // The cells along the first axis that reach within √(r² − d²) of p.
             let half_width = (r2 - d2).sqrt();
-            let first_cell = (((p[0] - half_width - self.origin[0]) / e).floor() as isize).max(lo);
-            let last_cell = (((p[0] + half_width - self.origin[0]) / e).floor() as isize).min(hi);
+            let first_cell = floor_to_isize((p[0] - half_width - self.origin[0]) / e).max(lo);
+            let last_cell = floor_to_isize((p[0] + half_width - self.origin[0]) / e).min(hi);
             if first_cell > last_cell {
                 continue;
             }
             // Cells along the first axis are consecutive.
             let first = (near as isize + first_cell - c[0]) as usize;
             let last = first + (last_cell - first_cell) as usize;
-            for t in self.cell_start[first] as usize..self.cell_start[last + 1] as usize {
-                f(t);
-            }
+            f(self.cell_start[first] as usize..self.cell_start[last + 1] as usize);
         }
     }
 
@@ -260,20 +266,22 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
     /// be mispredicted often).
     fn collect_neighbours(&self, x: &[[f64; D]], h: &[f64], i: usize, before: Option<usize>, out: &mut [u32]) -> usize {
         let (hs, xi, hi) = (self.half_support, &x[i], h[i]);
-        let before = before.unwrap_or(usize::MAX);
+        // Full lists: every j but i (j > i or j < i); half lists: j > i or j < `before`.
+        let (after, below) = (i, before.unwrap_or(i));
         let mut k = 0;
-        self.for_each_in_block(
+        self.for_each_row_in_block(
             xi,
             |h_near| hs * (hi + h_near),
-            |t| {
-                let j = self.sorted[t];
-                let within = within_pair_reach(xi, &self.sorted_x[t], hs * (hi + self.sorted_h[t]));
-                let wanted =
-                    if before == usize::MAX { j as usize != i } else { j as usize > i || (j as usize) < before };
-                if k < out.len() {
-                    out[k] = j;
+            |run| {
+                let candidates = self.sorted[run.clone()].iter();
+                for (&j, (xj, &hj)) in candidates.zip(self.sorted_x[run.clone()].iter().zip(&self.sorted_h[run])) {
+                    let within = within_pair_reach(xi, xj, hs * (hi + hj));
+                    let wanted = j as usize > after || (j as usize) < below;
+                    if let Some(slot) = out.get_mut(k) {
+                        *slot = j;
+                    }
+                    k += (within & wanted) as usize;
                 }
-                k += (within & wanted) as usize;
             },
         );
         k
@@ -291,5 +299,38 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
                 }
             },
         );
+    }
+}
+
+/// ⌊x⌋ as an integer, the same as `x.floor() as isize` for every x (NaN gives 0, the
+/// saturation at the ends is the same): without SSE4.1's rounding instruction, which
+/// the baseline x86-64 target lacks, `floor` is a library call, made several times
+/// per neighbour query.
+#[inline(always)]
+fn floor_to_isize(x: f64) -> isize {
+    let t = x as isize; // towards zero, saturating
+    if (t as f64) > x {
+        t.saturating_sub(1)
+    } else {
+        t
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::floor_to_isize;
+
+    /// Reference: `f64::floor` then the saturating cast, on values around every integer
+    /// near zero, signed zeros, non-finite values and values beyond the integer range.
+    #[test]
+    fn floor_to_isize_is_floor_then_cast() {
+        let mut xs = vec![0.0, -0.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e300, -1e300, 9.3e18, -9.3e18];
+        for k in -1000..=1000 {
+            let x = k as f64 * 0.25;
+            xs.extend([x, x.next_up(), x.next_down()]);
+        }
+        for x in xs {
+            assert_eq!(floor_to_isize(x), x.floor() as isize, "x = {x:e}");
+        }
     }
 }
