@@ -225,6 +225,8 @@ pub struct InteractionSet<const D: usize> {
     pub riemann_on: Vec<bool>,
     /// Per real particle: the gradient sums; scratch.
     pub(super) slope_scratch: Vec<[f64; 3]>,
+    /// Per entry: whether its slopes are read (`engine::gradients`); scratch.
+    pub(super) slope_read: Vec<bool>,
     /// (source particle, set of boundaries as a bit mask, mirrored position[0]) of each
     /// ghost; scratch.
     ghosts: Vec<(u32, u16, f64)>,

@@ -573,7 +573,8 @@ impl<const D: usize, G: Geometry<D>, S: NeighbourSearch<D>> Simulation<D, G, S> 
             }
         }
         if D == 1 && self.scheme.riemann.is_some_and(|r| r.limiter != Limiter::FirstOrder) {
-            gradients::compute(&self.geometry, &self.lists, &mut self.set, self.current.len());
+            let all_pairs = self.scheme.conduction.is_some();
+            gradients::compute(&self.geometry, &self.lists, &mut self.set, self.current.len(), all_pairs);
         }
         if self.scheme.riemann.is_some() && !self.scheme.riemann_materials.is_empty() {
             let on = &self.scheme.riemann_materials;

@@ -106,7 +106,12 @@ impl<const D: usize> CellList<D> {
     /// that can reach p), in increasing order: a caller can loop over a run's slices
     /// of `sorted`, `sorted_x` and `sorted_h` without an index check per candidate.
     #[inline(always)]
-    fn for_each_row_in_block<F: FnMut(std::ops::Range<usize>)>(&self, p: &[f64; D], radius: impl Fn(f64) -> f64, mut f: F) {
+    fn for_each_row_in_block<F: FnMut(std::ops::Range<usize>)>(
+        &self,
+        p: &[f64; D],
+        radius: impl Fn(f64) -> f64,
+        mut f: F,
+    ) {
         let centre = self.coords(p);
         let (span, width) = (self.span, 2 * self.span + 1);
         let rows = (width as usize).pow(D as u32 - 1);
