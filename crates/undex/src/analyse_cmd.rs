@@ -29,7 +29,7 @@ pub fn completed_run(dir: &Path) -> Result<CompletedRun, String> {
     let bytes = std::fs::read(&summary_path).map_err(|e| {
         format!("{}: cannot read it ({e}); is {} an undex run directory?", summary_path.display(), dir.display())
     })?;
-    let summary = match crate::summary::from_slice(&bytes) {
+    let summary = match crate::summary::from_slice(&bytes, dir) {
         Ok(s) => s,
         Err(_) if is_study_summary(&bytes) => {
             return Err(format!(
@@ -163,7 +163,8 @@ pub fn command(dir: &Path, draw_figures: bool) -> i32 {
         }
     };
     let mut problems = Vec::new();
-    let analysed = |s: &Summary| (s.key_numbers.clone(), s.analysis_error.clone());
+    // As written: the key numbers' JSON (the analysis' structs are not comparable).
+    let analysed = |s: &Summary| (serde_json::to_value(&s.key_numbers).ok(), s.analysis_error.clone());
     let before = analysed(&summary);
     let analysis = crate::analysis::analyse(&case, dir, &record);
     if let Err(e) = &analysis {

@@ -62,8 +62,11 @@ pub fn case_figures(case: &Case, dir: &Path, record: &RunRecord, summary: &Summa
                 }
             }
             "directivity" => {
-                let key_numbers = summary.key_numbers_as::<directivity::KeyNumbers>();
-                if let Some(fig) = key_numbers.and_then(|k| directivity_figure(&title, &k)) {
+                let key_numbers = match &summary.key_numbers {
+                    Some(crate::analysis::KeyNumbers::Directivity(k)) => Some(k),
+                    _ => None,
+                };
+                if let Some(fig) = key_numbers.and_then(|k| directivity_figure(&title, k)) {
                     save("directivity", fig)?;
                 }
             }

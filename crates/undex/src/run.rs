@@ -679,7 +679,7 @@ struct Ending {
     last_good: Option<summary::LastGood>,
     checkpoint: Option<String>,
     /// The case's analysis (of a completed run): its key numbers, or why it failed.
-    analysis: Result<Option<serde_json::Value>, String>,
+    analysis: Result<Option<crate::analysis::KeyNumbers>, String>,
     /// What went wrong besides the status (later output errors, the analysis).
     problems: Vec<String>,
 }

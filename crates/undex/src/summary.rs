@@ -6,8 +6,11 @@
 //! always had (it was written from a `serde_json::Value`, whose maps are sorted).
 //! Numbers that can be missing or not finite are `Option<f64>` (null in the file).
 //! Reading accepts older summaries: a missing optional field is `None`, a missing
-//! list empty, and keys this undex does not know are kept aside (`Summary::other`).
+//! list empty, and keys this undex does not know are kept aside (`Summary::other`);
+//! the keys earlier summaries wrote otherwise are brought to the current form first
+//! (`upgrade`).
 
+use crate::analysis::KeyNumbers;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use std::path::Path;
@@ -31,11 +34,10 @@ pub struct Summary {
     #[serde(default)]
     pub gauges: Vec<Gauge>,
     pub gauges_csv: String,
-    /// The case's analysis (`crate::analysis`): one of its key-number structs, read with
-    /// [`Summary::key_numbers_as`]. Kept as JSON: which struct it is depends on the case's
-    /// analysis, which the summary does not name.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub key_numbers: Option<Value>,
+    /// The key numbers of the case's analysis: in the file `"analysis"` (the case's
+    /// `[analysis] kind`) and `"key_numbers"` (absent without them).
+    #[serde(flatten, with = "tagged")]
+    pub key_numbers: Option<KeyNumbers>,
     pub last_good: Option<LastGood>,
     #[serde(default)]
     pub lines: Vec<Line>,
@@ -62,32 +64,12 @@ pub struct Summary {
 }
 
 impl Summary {
-    /// The key numbers as the analysis that wrote them (`None`: no analysis, a failed
-    /// one, or numbers of another kind).
-    pub fn key_numbers_as<T: serde::de::DeserializeOwned>(&self) -> Option<T> {
-        self.key_numbers.as_ref().and_then(|v| T::deserialize(v).ok())
-    }
-
     /// The outcome of the case's analysis: its key numbers, or why it failed.
-    pub fn set_analysis(&mut self, analysis: Result<Option<Value>, String>) {
+    pub fn set_analysis(&mut self, analysis: Result<Option<KeyNumbers>, String>) {
         (self.key_numbers, self.analysis_error) = match analysis {
             Ok(k) => (k, None),
             Err(e) => (None, Some(e)),
         };
-    }
-
-    /// A summary of an undex before `analysis_error` kept a failed analysis as
-    /// `"key_numbers": {"error": ...}`: move it to where it now is.
-    fn upgrade(mut self) -> Self {
-        if self.analysis_error.is_none() {
-            if let Some(Value::Object(k)) = &self.key_numbers {
-                if let (1, Some(Value::String(e))) = (k.len(), k.get("error")) {
-                    self.analysis_error = Some(e.clone());
-                    self.key_numbers = None;
-                }
-            }
-        }
-        self
     }
 
     /// The text of summary.json (pretty-printed, as it has always been).
@@ -96,15 +78,101 @@ impl Summary {
     }
 }
 
-/// Read a run's summary.json.
+/// Read a run's summary.json (of this undex or an earlier one: see [`from_slice`]).
 pub fn read(path: &Path) -> Result<Summary, String> {
     let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    from_slice(&bytes).map_err(|e| format!("{}: not a run's summary: {e}", path.display()))
+    let dir = path.parent().unwrap_or(Path::new("."));
+    from_slice(&bytes, dir).map_err(|e| format!("{}: not a run's summary: {e}", path.display()))
 }
 
-/// The summary in the text of a summary.json, of this undex or an earlier one.
-pub fn from_slice(bytes: &[u8]) -> serde_json::Result<Summary> {
-    serde_json::from_slice::<Summary>(bytes).map(Summary::upgrade)
+/// The summary in the text of a summary.json of the run in `dir`, written by this undex
+/// or an earlier one (then brought to the current form by `upgrade`, which may read the
+/// case as run, `dir`/case.toml).
+pub fn from_slice(bytes: &[u8], dir: &Path) -> Result<Summary, String> {
+    let mut v: Value = serde_json::from_slice(bytes).map_err(|e| e.to_string())?;
+    upgrade(&mut v, dir)?;
+    serde_json::from_value(v).map_err(|e| e.to_string())
+}
+
+/// Bring the JSON of an earlier undex's summary to the current form (a current one is
+/// left as it is):
+/// - a failed analysis was `"key_numbers": {"error": ...}`; it is now `"analysis_error"`;
+/// - key numbers did not name their analysis; which it was is the `[analysis] kind` of
+///   the case as run (case.toml in the run directory), never a guess from their keys.
+fn upgrade(v: &mut Value, dir: &Path) -> Result<(), String> {
+    let Value::Object(summary) = v else {
+        return Ok(()); // not a summary: reading it says why
+    };
+    if !summary.contains_key("analysis_error") {
+        if let Some(Value::Object(k)) = summary.get("key_numbers") {
+            if let (1, Some(Value::String(e))) = (k.len(), k.get("error")) {
+                let e = Value::String(e.clone());
+                summary.remove("key_numbers");
+                summary.insert("analysis_error".to_string(), e);
+            }
+        }
+    }
+    if summary.get("key_numbers").is_some_and(|k| !k.is_null()) && !summary.contains_key("analysis") {
+        let kind = case_analysis(&dir.join("case.toml"))?;
+        summary.insert("analysis".to_string(), serde_json::to_value(kind).expect("a kind serialises"));
+    }
+    Ok(())
+}
+
+/// The `[analysis] kind` of the case file at `path`. Only that is read, so that the case
+/// of an earlier undex, with keys this one no longer takes, still names it.
+fn case_analysis(path: &Path) -> Result<crate::case::schema::AnalysisKind, String> {
+    #[derive(Deserialize)]
+    struct Case {
+        analysis: Option<Analysis>,
+    }
+    #[derive(Deserialize)]
+    struct Analysis {
+        kind: crate::case::schema::AnalysisKind,
+    }
+    let why = |e: String| {
+        format!("its key numbers name no analysis (written before summaries named it) and {}: {e}", path.display())
+    };
+    let text = std::fs::read_to_string(path).map_err(|e| why(format!("cannot read the case as run ({e})")))?;
+    let case: Case = toml::from_str(&text).map_err(|e| why(e.message().trim().to_string()))?;
+    case.analysis.map(|a| a.kind).ok_or_else(|| why("the case has no [analysis]".to_string()))
+}
+
+/// `Option<KeyNumbers>` as two keys of the summary, `"analysis"` and `"key_numbers"`
+/// (neither when there are none). Written through a `Value`, whose maps are sorted, so
+/// that the key numbers keep the order of keys summary.json has always had. Read
+/// strictly: a flattened `Option` alone would read numbers that do not fit their
+/// analysis as none.
+pub(crate) mod tagged {
+    use super::KeyNumbers;
+    use serde::de::Error as _;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+    use serde_json::Value;
+
+    pub fn serialize<S: Serializer>(k: &Option<KeyNumbers>, s: S) -> Result<S::Ok, S::Error> {
+        k.as_ref().map(serde_json::to_value).transpose().map_err(serde::ser::Error::custom)?.serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<KeyNumbers>, D::Error> {
+        #[derive(Deserialize)]
+        struct Pair {
+            analysis: Option<Value>,
+            key_numbers: Option<Value>,
+        }
+        match Pair::deserialize(d)? {
+            Pair { analysis: None, key_numbers: None } => Ok(None),
+            Pair { analysis: Some(analysis), key_numbers: Some(key_numbers) } => {
+                let pair = serde_json::json!({ "analysis": analysis, "key_numbers": key_numbers });
+                KeyNumbers::deserialize(pair).map(Some).map_err(|e| D::Error::custom(format!("key_numbers: {e}")))
+            }
+            Pair { analysis: None, key_numbers: Some(_) } => {
+                Err(D::Error::custom("\"key_numbers\" without \"analysis\", the analysis they are of"))
+            }
+            Pair { analysis: Some(_), key_numbers: None } => {
+                Err(D::Error::custom("\"analysis\" without its \"key_numbers\""))
+            }
+        }
+    }
 }
 
 /// How a run ended (`crate::run::RunStatus` without its details).
@@ -304,35 +372,160 @@ pub struct Provenance {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::case::schema::AnalysisKind;
+
+    /// The fixtures of summaries of earlier undex versions.
+    fn fixtures() -> std::path::PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/inputs/summaries")
+    }
 
     /// The summary.json of an analysis that failed (a Noh analysis of the Sod case),
     /// written by undex 0.1.0 at 3d11efb.
     const OLD_ANALYSIS_ERROR: &str = include_str!("../../../tests/inputs/summaries/analysis_error_in_key_numbers.json");
+
+    /// The key numbers of a short, coarse run of a case of each analysis, by the case's
+    /// `[analysis] kind`, as undex 0.1.0 at f138175 wrote them: samples of each form.
+    const KEY_NUMBERS_BY_ANALYSIS: &str = include_str!("../../../tests/inputs/summaries/key_numbers_by_analysis.json");
+
+    /// The analysis of the key numbers (a new one does not compile here until listed).
+    fn kind_of(k: &KeyNumbers) -> AnalysisKind {
+        match k {
+            KeyNumbers::Sod(_) => AnalysisKind::Sod,
+            KeyNumbers::SlabDetonation(_) => AnalysisKind::SlabDetonation,
+            KeyNumbers::Underwater(_) => AnalysisKind::Underwater,
+            KeyNumbers::Noh(_) => AnalysisKind::Noh,
+            KeyNumbers::Sedov(_) => AnalysisKind::Sedov,
+            KeyNumbers::ShockWall(_) => AnalysisKind::ShockWall,
+            KeyNumbers::Bubble(_) => AnalysisKind::Bubble,
+            KeyNumbers::WallReflection(_) => AnalysisKind::WallReflection,
+            KeyNumbers::Directivity(_) => AnalysisKind::Directivity,
+            KeyNumbers::SurfaceCutoff(_) => AnalysisKind::SurfaceCutoff,
+        }
+    }
+
+    /// Every analysis kind of a case file (a new one does not compile here until listed).
+    fn every_kind() -> Vec<AnalysisKind> {
+        use AnalysisKind::*;
+        let all = vec![Sod, SlabDetonation, Underwater, Noh, Sedov, ShockWall, Bubble, WallReflection, Directivity, SurfaceCutoff];
+        for k in &all {
+            match k {
+                Sod | SlabDetonation | Underwater | Noh | Sedov | ShockWall | Bubble | WallReflection | Directivity
+                | SurfaceCutoff => {}
+            }
+        }
+        all
+    }
 
     /// Contract: an older summary whose key numbers held the analysis' error reads with
     /// the error in `analysis_error` and no key numbers; written again, it says so in the
     /// new form, and reads back the same.
     #[test]
     fn an_old_summary_with_the_analysis_error_in_its_key_numbers_reads() {
-        let s = from_slice(OLD_ANALYSIS_ERROR.as_bytes()).unwrap();
+        let s = from_slice(OLD_ANALYSIS_ERROR.as_bytes(), &fixtures()).unwrap();
         let error = s.analysis_error.as_deref().unwrap();
         assert!(error.starts_with("the Noh problem needs an inflow"), "{error}");
         assert!(s.key_numbers.is_none());
         let text = s.to_text();
         let v: Value = serde_json::from_str(&text).unwrap();
         assert_eq!(v["analysis_error"], error);
-        assert!(v.get("key_numbers").is_none(), "{text}");
-        let again = from_slice(text.as_bytes()).unwrap();
-        assert_eq!((again.analysis_error, again.key_numbers), (s.analysis_error, None));
+        assert!(v.get("key_numbers").is_none() && v.get("analysis").is_none(), "{text}");
+        let again = from_slice(text.as_bytes(), &fixtures()).unwrap();
+        assert_eq!(again.analysis_error, s.analysis_error);
+        assert!(again.key_numbers.is_none());
     }
 
-    /// Contract: key numbers that merely include an "error" among others are numbers.
+    /// Contract: key numbers that merely include an "error" among others are numbers
+    /// (here of the Sod analysis the case names).
     #[test]
     fn key_numbers_with_an_error_field_among_others_stay_key_numbers() {
-        let mut v: Value = serde_json::from_str(OLD_ANALYSIS_ERROR).unwrap();
-        v["key_numbers"] = serde_json::json!({ "error": "x", "l1_density": 0.1 });
-        let s = from_slice(v.to_string().as_bytes()).unwrap();
+        let dir = fixtures().join("untagged_sod");
+        let mut v: Value = serde_json::from_slice(&std::fs::read(dir.join("summary.json")).unwrap()).unwrap();
+        v["key_numbers"]["error"] = "x".into();
+        let s = from_slice(v.to_string().as_bytes(), &dir).unwrap();
         assert!(s.analysis_error.is_none());
-        assert_eq!(s.key_numbers, Some(v["key_numbers"].clone()));
+        assert!(matches!(s.key_numbers, Some(KeyNumbers::Sod(_))));
+    }
+
+    /// Contract: a summary written before summaries named the analysis of their key
+    /// numbers reads them as the analysis its case.toml names (a Sod run; a slab
+    /// detonation, whose numbers are themselves tagged by model), with the numbers as
+    /// written; written again, it names the analysis and keeps every other key.
+    #[test]
+    fn an_old_summary_without_the_analysis_reads_as_its_case_names() {
+        for (fixture, kind) in [("untagged_sod", AnalysisKind::Sod), ("untagged_slab", AnalysisKind::SlabDetonation)] {
+            let dir = fixtures().join(fixture);
+            let path = dir.join("summary.json");
+            let s = read(&path).unwrap();
+            let k = s.key_numbers.as_ref().unwrap_or_else(|| panic!("{fixture}: no key numbers"));
+            assert_eq!(kind_of(k), kind, "{fixture}");
+            let old: Value = serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
+            let mut new: Value = serde_json::from_str(&s.to_text()).unwrap();
+            assert_eq!(new["analysis"], serde_json::to_value(kind).unwrap(), "{fixture}");
+            new.as_object_mut().unwrap().remove("analysis");
+            assert_eq!(new, old, "{fixture}: but for \"analysis\", the summary as it was");
+        }
+        match read(&fixtures().join("untagged_slab/summary.json")).unwrap().key_numbers {
+            Some(KeyNumbers::SlabDetonation(crate::analysis::slab::KeyNumbers::Artificial(a))) => {
+                assert_eq!(a.initial_pressure_max_pa, Some(8375948641.993766))
+            }
+            k => panic!("the artificial slab: {k:?}"),
+        }
+    }
+
+    /// Contract: an old summary's key numbers are of the analysis its case names, not
+    /// a guess from their keys: the Sod numbers under a case of another analysis do not
+    /// read, and without the case beside them the error says what is missing.
+    #[test]
+    fn an_old_summary_without_its_case_or_of_another_case_does_not_read() {
+        let bytes = std::fs::read(fixtures().join("untagged_sod/summary.json")).unwrap();
+        let e = from_slice(&bytes, &fixtures()).unwrap_err();
+        assert!(e.contains("name no analysis") && e.contains("case.toml"), "{e}");
+        let e = from_slice(&bytes, &fixtures().join("untagged_slab")).unwrap_err();
+        assert!(e.contains("key_numbers"), "{e}");
+    }
+
+    /// Contract: the key numbers of every analysis round-trip through summary.json:
+    /// written with `"analysis"` the case file's name of the kind, read back as the same
+    /// variant with the same numbers.
+    #[test]
+    fn the_key_numbers_of_every_analysis_round_trip() {
+        let dir = fixtures().join("untagged_sod");
+        let base = read(&dir.join("summary.json")).unwrap();
+        let samples: serde_json::Map<String, Value> = serde_json::from_str(KEY_NUMBERS_BY_ANALYSIS).unwrap();
+        let mut seen = Vec::new();
+        for (name, numbers) in samples {
+            let kind: AnalysisKind = serde_json::from_value(Value::String(name.clone())).unwrap();
+            let tagged = serde_json::json!({ "analysis": name, "key_numbers": numbers });
+            let k = KeyNumbers::deserialize(&tagged).unwrap_or_else(|e| panic!("{name}: {e}"));
+            assert_eq!(kind_of(&k), kind, "{name}");
+            let mut s = base.clone();
+            s.key_numbers = Some(k);
+            let text = s.to_text();
+            let v: Value = serde_json::from_str(&text).unwrap();
+            assert_eq!((&v["analysis"], &v["key_numbers"]), (&Value::String(name.clone()), &numbers), "{name}");
+            // Read where no case.toml could say which analysis: the file names it.
+            let again = from_slice(text.as_bytes(), &fixtures()).unwrap_or_else(|e| panic!("{name}: {e}"));
+            let k = again.key_numbers.as_ref().unwrap();
+            assert_eq!(kind_of(k), kind, "{name}");
+            assert_eq!(serde_json::to_value(k).unwrap(), tagged, "{name}");
+            seen.push(kind);
+        }
+        for kind in every_kind() {
+            assert!(seen.contains(&kind), "no sample of {kind:?} in key_numbers_by_analysis.json");
+        }
+    }
+
+    /// Contract: a summary that names an analysis its key numbers do not fit, or has one
+    /// without the other, does not read (no silent loss of the numbers).
+    #[test]
+    fn mismatched_analysis_and_key_numbers_do_not_read() {
+        let dir = fixtures().join("untagged_sod");
+        let mut v: Value = serde_json::from_str(&read(&dir.join("summary.json")).unwrap().to_text()).unwrap();
+        v["analysis"] = "noh".into();
+        let e = from_slice(v.to_string().as_bytes(), &dir).unwrap_err();
+        assert!(e.contains("key_numbers"), "{e}");
+        v.as_object_mut().unwrap().remove("key_numbers");
+        let e = from_slice(v.to_string().as_bytes(), &dir).unwrap_err();
+        assert!(e.contains("without its \"key_numbers\""), "{e}");
     }
 }

@@ -1,11 +1,11 @@
-//! Case-specific checks of a finished run against its reference solution. The key
-//! numbers go into summary.json under "key_numbers": each analysis has its struct of
-//! them (`underwater::KeyNumbers`, ...), which the readers deserialize
-//! (`crate::summary::Summary::key_numbers_as`).
+//! Case-specific checks of a finished run against its reference solution. Each
+//! analysis has its struct of key numbers (`underwater::KeyNumbers`, ...); [`KeyNumbers`]
+//! is one of them, named by the analysis, as summary.json holds it (`crate::summary`).
 
+use crate::case::schema::AnalysisKind;
 use crate::case::Case;
 use crate::checkpoint::RunRecord;
-use serde_json::Value;
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 pub mod bubble;
@@ -20,28 +20,51 @@ pub mod surface_cutoff;
 pub mod underwater;
 pub mod wall_reflection;
 
-use crate::case::schema::AnalysisKind;
+/// The key numbers of a case's analysis, one variant per `[analysis] kind` and of the
+/// same name: in summary.json `"analysis": "<kind>"` beside `"key_numbers": {...}`.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(tag = "analysis", content = "key_numbers", rename_all = "snake_case")]
+pub enum KeyNumbers {
+    Sod(sod::KeyNumbers),
+    SlabDetonation(slab::KeyNumbers),
+    Underwater(underwater::KeyNumbers),
+    Noh(noh::KeyNumbers),
+    Sedov(sedov::KeyNumbers),
+    ShockWall(shock_wall::KeyNumbers),
+    Bubble(bubble::KeyNumbers),
+    WallReflection(wall_reflection::KeyNumbers),
+    Directivity(directivity::KeyNumbers),
+    SurfaceCutoff(surface_cutoff::KeyNumbers),
+}
+
+impl KeyNumbers {
+    /// The underwater analysis' numbers: an underwater run's, or those a bubble run
+    /// includes.
+    pub fn underwater(&self) -> Option<&underwater::KeyNumbers> {
+        match self {
+            KeyNumbers::Underwater(k) => Some(k),
+            KeyNumbers::Bubble(k) => Some(&k.underwater),
+            _ => None,
+        }
+    }
+}
 
 /// Analyse a completed run; `None` when the case asks for no analysis.
-pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Option<Value>, String> {
+pub fn analyse(case: &Case, dir: &Path, record: &RunRecord) -> Result<Option<KeyNumbers>, String> {
     let Some(spec) = &case.spec.analysis else {
         return Ok(None);
     };
-    // As summary.json holds them (its maps sorted by key).
-    fn value<T: serde::Serialize>(k: T) -> Value {
-        serde_json::to_value(k).expect("key numbers serialise")
-    }
     let k = match spec.kind {
-        AnalysisKind::Sod => sod::analyse(case, dir, record).map(value),
-        AnalysisKind::SlabDetonation => slab::analyse(case, dir, record).map(value),
-        AnalysisKind::Noh => noh::analyse(case, dir, record).map(value),
-        AnalysisKind::Sedov => sedov::analyse(case, dir, record).map(value),
-        AnalysisKind::Underwater => underwater::analyse(case, dir, record).map(value),
-        AnalysisKind::ShockWall => shock_wall::analyse(case, dir, record).map(value),
-        AnalysisKind::Bubble => bubble::analyse(case, dir, record).map(value),
-        AnalysisKind::WallReflection => wall_reflection::analyse(case, dir, record).map(value),
-        AnalysisKind::Directivity => directivity::analyse(case, dir, record).map(value),
-        AnalysisKind::SurfaceCutoff => surface_cutoff::analyse(case, dir, record).map(value),
+        AnalysisKind::Sod => sod::analyse(case, dir, record).map(KeyNumbers::Sod),
+        AnalysisKind::SlabDetonation => slab::analyse(case, dir, record).map(KeyNumbers::SlabDetonation),
+        AnalysisKind::Noh => noh::analyse(case, dir, record).map(KeyNumbers::Noh),
+        AnalysisKind::Sedov => sedov::analyse(case, dir, record).map(KeyNumbers::Sedov),
+        AnalysisKind::Underwater => underwater::analyse(case, dir, record).map(KeyNumbers::Underwater),
+        AnalysisKind::ShockWall => shock_wall::analyse(case, dir, record).map(KeyNumbers::ShockWall),
+        AnalysisKind::Bubble => bubble::analyse(case, dir, record).map(KeyNumbers::Bubble),
+        AnalysisKind::WallReflection => wall_reflection::analyse(case, dir, record).map(KeyNumbers::WallReflection),
+        AnalysisKind::Directivity => directivity::analyse(case, dir, record).map(KeyNumbers::Directivity),
+        AnalysisKind::SurfaceCutoff => surface_cutoff::analyse(case, dir, record).map(KeyNumbers::SurfaceCutoff),
     };
     k.map(Some)
 }

@@ -4,7 +4,7 @@
 //!
 //! See `cases/*/*/case.toml` for commented examples and `docs/case-files.md` for every key.
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 #[derive(Debug, Clone, Deserialize)]
@@ -746,7 +746,8 @@ pub struct AnalysisSpec {
     pub centre_m: Option<Vec<f64>>,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+/// Serialised by the name the case file gives it, as summary.json's `"analysis"` does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum AnalysisKind {
     Sod,

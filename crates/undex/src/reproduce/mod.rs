@@ -278,23 +278,31 @@ pub(crate) fn variants<'a>(done: &'a [Done], of: &str, model: &str) -> Vec<(&'a 
         .collect()
 }
 
-/// The key numbers of an underwater run (`None`: none, or not those of that analysis).
+/// The underwater analysis' key numbers of a run (`None`: none, or of another analysis).
 pub(crate) fn water(d: &Done) -> Option<crate::analysis::underwater::KeyNumbers> {
-    d.outcome.summary.key_numbers_as()
+    d.outcome.summary.key_numbers.as_ref()?.underwater().cloned()
+}
+
+/// The key numbers of a slab detonation (`None`: none, or of another analysis).
+fn slab(d: &Done) -> Option<&crate::analysis::slab::KeyNumbers> {
+    match d.outcome.summary.key_numbers.as_ref()? {
+        crate::analysis::KeyNumbers::SlabDetonation(k) => Some(k),
+        _ => None,
+    }
 }
 
 /// The key numbers of a real-model slab detonation.
 pub(crate) fn real_slab(d: &Done) -> Option<crate::analysis::slab::Real> {
-    match d.outcome.summary.key_numbers_as()? {
-        crate::analysis::slab::KeyNumbers::Real(k) => Some(k),
+    match slab(d)? {
+        crate::analysis::slab::KeyNumbers::Real(k) => Some(k.clone()),
         crate::analysis::slab::KeyNumbers::Artificial(_) => None,
     }
 }
 
 /// The key numbers of an artificial-model slab detonation.
 pub(crate) fn artificial_slab(d: &Done) -> Option<crate::analysis::slab::Artificial> {
-    match d.outcome.summary.key_numbers_as()? {
-        crate::analysis::slab::KeyNumbers::Artificial(k) => Some(k),
+    match slab(d)? {
+        crate::analysis::slab::KeyNumbers::Artificial(k) => Some(k.clone()),
         crate::analysis::slab::KeyNumbers::Real(_) => None,
     }
 }

@@ -6,7 +6,6 @@ use super::{artificial_slab, find, real_slab, variants, water, Done};
 use crate::output::write_atomic;
 use crate::summary::{Conservation, Machine, Provenance, Status};
 use serde::{Deserialize, Serialize};
-use serde_json::Value;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -58,7 +57,9 @@ pub struct RunEntry {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub analysis_error: Option<String>,
     pub conservation: Option<Conservation>,
-    pub key_numbers: Option<Value>,
+    /// As in the run's summary.json: `"analysis"` and `"key_numbers"`.
+    #[serde(flatten, with = "crate::summary::tagged")]
+    pub key_numbers: Option<crate::analysis::KeyNumbers>,
     pub particle_steps_per_s: f64,
     pub particles: usize,
     pub run: String,
