@@ -1,5 +1,6 @@
-//! `undex analyse DIR`: redo a completed run's analysis (summary.json "key_numbers", or
-//! "analysis_error") and its figures from what the run wrote, without running it again.
+//! `undex analyse DIR`: redo a completed run's analysis (summary.json "analysis" and
+//! "key_numbers", or "analysis_error") and its figures from what the run wrote, without
+//! running it again.
 //!
 //! A completed run keeps no checkpoint, so the run record the analysis and the figures
 //! read is rebuilt from the directory: the case from case.toml (the case as run), the

@@ -79,10 +79,10 @@ enum Command {
     },
     /// Redo a completed run's analysis and figures from its written outputs, without
     /// running it again: reads case.toml, gauges.csv and the profiles listed in
-    /// summary.json, and rewrites summary.json's "key_numbers" (or "analysis_error") and
-    /// "figures" (the rest is kept). gauges.csv keeps rows output.gauge_interval_s apart, so
-    /// numbers taken from gauge histories may differ a little from the run's, which saw
-    /// every step.
+    /// summary.json, and rewrites summary.json's "analysis" and "key_numbers" (or
+    /// "analysis_error") and "figures" (the rest is kept). gauges.csv keeps rows
+    /// output.gauge_interval_s apart, so numbers taken from gauge histories may differ a
+    /// little from the run's, which saw every step.
     Analyse {
         /// The run's output directory.
         dir: PathBuf,

@@ -142,7 +142,8 @@ fn case_analysis(path: &Path) -> Result<crate::case::schema::AnalysisKind, Strin
 /// (neither when there are none). Written through a `Value`, whose maps are sorted, so
 /// that the key numbers keep the order of keys summary.json has always had. Read
 /// strictly: a flattened `Option` alone would read numbers that do not fit their
-/// analysis as none.
+/// analysis as none. An `"analysis"` without numbers (removed by hand, for `undex
+/// analyse` to redo them) is none: there is nothing to lose.
 pub(crate) mod tagged {
     use super::KeyNumbers;
     use serde::de::Error as _;
@@ -160,16 +161,13 @@ pub(crate) mod tagged {
             key_numbers: Option<Value>,
         }
         match Pair::deserialize(d)? {
-            Pair { analysis: None, key_numbers: None } => Ok(None),
+            Pair { analysis: _, key_numbers: None } => Ok(None),
             Pair { analysis: Some(analysis), key_numbers: Some(key_numbers) } => {
                 let pair = serde_json::json!({ "analysis": analysis, "key_numbers": key_numbers });
                 KeyNumbers::deserialize(pair).map(Some).map_err(|e| D::Error::custom(format!("key_numbers: {e}")))
             }
             Pair { analysis: None, key_numbers: Some(_) } => {
                 Err(D::Error::custom("\"key_numbers\" without \"analysis\", the analysis they are of"))
-            }
-            Pair { analysis: Some(_), key_numbers: None } => {
-                Err(D::Error::custom("\"analysis\" without its \"key_numbers\""))
             }
         }
     }
@@ -406,7 +404,18 @@ mod tests {
     /// Every analysis kind of a case file (a new one does not compile here until listed).
     fn every_kind() -> Vec<AnalysisKind> {
         use AnalysisKind::*;
-        let all = vec![Sod, SlabDetonation, Underwater, Noh, Sedov, ShockWall, Bubble, WallReflection, Directivity, SurfaceCutoff];
+        let all = vec![
+            Sod,
+            SlabDetonation,
+            Underwater,
+            Noh,
+            Sedov,
+            ShockWall,
+            Bubble,
+            WallReflection,
+            Directivity,
+            SurfaceCutoff,
+        ];
         for k in &all {
             match k {
                 Sod | SlabDetonation | Underwater | Noh | Sedov | ShockWall | Bubble | WallReflection | Directivity
@@ -515,17 +524,18 @@ mod tests {
         }
     }
 
-    /// Contract: a summary that names an analysis its key numbers do not fit, or has one
-    /// without the other, does not read (no silent loss of the numbers).
+    /// Contract: a summary that names an analysis its key numbers do not fit does not
+    /// read (no silent loss of the numbers); one whose numbers were removed, leaving
+    /// their analysis, reads with none (as `undex analyse` redoes them).
     #[test]
-    fn mismatched_analysis_and_key_numbers_do_not_read() {
+    fn key_numbers_of_another_analysis_do_not_read() {
         let dir = fixtures().join("untagged_sod");
         let mut v: Value = serde_json::from_str(&read(&dir.join("summary.json")).unwrap().to_text()).unwrap();
         v["analysis"] = "noh".into();
         let e = from_slice(v.to_string().as_bytes(), &dir).unwrap_err();
         assert!(e.contains("key_numbers"), "{e}");
         v.as_object_mut().unwrap().remove("key_numbers");
-        let e = from_slice(v.to_string().as_bytes(), &dir).unwrap_err();
-        assert!(e.contains("without its \"key_numbers\""), "{e}");
+        let s = from_slice(v.to_string().as_bytes(), &dir).unwrap();
+        assert!(s.key_numbers.is_none() && s.analysis_error.is_none());
     }
 }

@@ -22,6 +22,8 @@ pub mod wall_reflection;
 
 /// The key numbers of a case's analysis, one variant per `[analysis] kind` and of the
 /// same name: in summary.json `"analysis": "<kind>"` beside `"key_numbers": {...}`.
+// A run has one of them: the variants' sizes (a few hundred bytes) do not matter.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(tag = "analysis", content = "key_numbers", rename_all = "snake_case")]
 pub enum KeyNumbers {
