@@ -100,8 +100,9 @@ fn reproduce_quick_writes_the_report() {
 }
 
 /// `--continue` finishes a study: it keeps the completed runs of the cases as they would
-/// be run now, resumes an interrupted one, runs again the ones that are missing or of
-/// another case, then writes the report.
+/// be run now (their summaries in the form of an earlier undex too), resumes an
+/// interrupted one, runs again the ones that are missing or of another case, then writes
+/// the report.
 #[test]
 fn reproduce_continue_redoes_only_what_is_not_done() {
     let base = temp_dir("reproduce-continue");
@@ -125,6 +126,15 @@ fn reproduce_continue_redoes_only_what_is_not_done() {
     let o = reproduce(&["--continue"]);
     assert_ok(&o, "reproduce --quick --continue (new)");
     assert_eq!(String::from_utf8_lossy(&o.stderr).matches("run again: not run yet").count(), 9);
+    // Make every summary one of an undex before summaries named their analysis: still kept.
+    for entry in std::fs::read_dir(&out).unwrap() {
+        let dir = entry.unwrap().path();
+        if dir.join("case.toml").is_file() {
+            let mut s = summary(&dir);
+            assert!(s.as_object_mut().unwrap().remove("analysis").is_some(), "{}", dir.display());
+            std::fs::write(dir.join("summary.json"), serde_json::to_string_pretty(&s).unwrap()).unwrap();
+        }
+    }
     let kept_summary = std::fs::read(out.join("sphere_real/summary.json")).unwrap();
     let kept_time = std::fs::metadata(out.join("sphere_real/summary.json")).unwrap().modified().unwrap();
     let slab_numbers = summary(&out.join("slab_detonation_artificial"))["key_numbers"].clone();
