@@ -142,7 +142,9 @@ fn force_replaces_only_what_undex_wrote() {
 /// allocation of the main thread fails first and the process aborts on a signal before
 /// undex can report anything. That is the allocator's limit, not the behaviour tested:
 /// such a start is tried again, up to 5 times, and the outputs are checked after every
-/// try.
+/// try. Into a new directory an aborted try leaves the directories it made (a process
+/// killed by a signal cannot remove them; the retry, finding them, would not either):
+/// they are removed before the next try.
 #[cfg(target_os = "linux")]
 #[test]
 fn a_run_that_fails_to_start_changes_nothing() {
@@ -150,7 +152,9 @@ fn a_run_that_fails_to_start_changes_nothing() {
     let out = d.join("run");
     assert_ok(&output(slab(&out, &[])), "first run");
     let before = tree(&out);
-    let limited = |out: &Path, extra: &str| {
+    // `made`: what the run would create, removed after an aborted try (a process killed
+    // by a signal cannot clean up; what is tested is a start that fails and says so).
+    let limited = |out: &Path, extra: &str, made: Option<&Path>| {
         let exe = env!("CARGO_BIN_EXE_undex");
         for _ in 0..5 {
             let mut c = Command::new("/bin/sh");
@@ -167,15 +171,18 @@ fn a_run_that_fails_to_start_changes_nothing() {
             if extra == "--force" {
                 assert_eq!(tree(out), before, "an aborted start changed the earlier outputs");
             }
+            if let Some(made) = made.filter(|m| m.exists()) {
+                std::fs::remove_dir_all(made).unwrap();
+            }
         }
         panic!("five starts under the limit all aborted on a signal");
     };
-    let o = limited(&out, "--force");
+    let o = limited(&out, "--force", None);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(stderr(&o).contains("threads"), "{}", stderr(&o));
     assert_eq!(tree(&out), before, "the earlier outputs changed");
     let fresh = d.join("new/deeper");
-    let o = limited(&fresh, "");
+    let o = limited(&fresh, "", Some(&d.join("new")));
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(!d.join("new").exists(), "the directories created for the run are removed again");
 }
