@@ -140,6 +140,29 @@ mod tests {
     use crate::particles::{InitialParticle, ParticleState};
     use crate::viscosity::RiemannSolver;
 
+    /// An ideal gas (γ = 1.4) on a line with a mirror at x = 0, evaluated once.
+    fn mirrored_gas_line(
+        particles: &[InitialParticle<1>],
+        scheme: SchemeConfig,
+    ) -> Simulation<1, Planar<1, CubicSpline>, SortedSweep> {
+        let gas = Material { name: "gas".into(), eos: Eos::IdealGas(IdealGas::new(1.4).unwrap()), explosive: None };
+        let mirror = vec![Boundary::Symmetry(SymmetryPlane::new([0.0], [1.0]))];
+        let state = ParticleState::new(particles);
+        let mut sim = Simulation::new(
+            Planar::new(CubicSpline),
+            SortedSweep::default(),
+            scheme,
+            vec![gas],
+            None,
+            mirror,
+            None,
+            state,
+            true,
+        );
+        sim.evaluate().unwrap();
+        sim
+    }
+
     /// Reference: the same pass over every pair (`all_pairs`). Measure: the slopes of
     /// every entry the rates loop may read, and then the rates themselves, bit for bit,
     /// on a line with a mirror at x = 0 (ghosts), moving gas near the mirror and a long
@@ -166,21 +189,8 @@ mod tests {
                     }
                 })
                 .collect();
-            let gas = Material { name: "gas".into(), eos: Eos::IdealGas(IdealGas::new(1.4).unwrap()), explosive: None };
             let scheme = SchemeConfig { riemann: Some(RiemannSolver::default()), ..Default::default() };
-            let mirror = vec![Boundary::Symmetry(SymmetryPlane::new([0.0], [1.0]))];
-            let mut sim = Simulation::new(
-                Planar::new(CubicSpline),
-                SortedSweep::default(),
-                scheme,
-                vec![gas],
-                None,
-                mirror,
-                None,
-                ParticleState::new(&particles),
-                true,
-            );
-            sim.evaluate().unwrap();
+            let mut sim = mirrored_gas_line(&particles, scheme);
             let rates_now = |sim: &Simulation<1, Planar<1, CubicSpline>, SortedSweep>| {
                 let mut out = vec![Rates::default(); n];
                 let mut blocks = rates::PairBlocks::default();
@@ -228,26 +238,13 @@ mod tests {
                 }
             })
             .collect();
-        let gas = Material { name: "gas".into(), eos: Eos::IdealGas(IdealGas::new(1.4).unwrap()), explosive: None };
         let scheme = SchemeConfig {
             riemann: Some(RiemannSolver::default()),
             smoothing_length: crate::engine::SmoothingLengthLaw::Constant,
             initial_smoothing_length: Some(1.5 * dx),
             ..Default::default()
         };
-        let mirror = vec![Boundary::Symmetry(SymmetryPlane::new([0.0], [1.0]))];
-        let mut sim = Simulation::new(
-            Planar::new(CubicSpline),
-            SortedSweep::default(),
-            scheme,
-            vec![gas],
-            None,
-            mirror,
-            None,
-            ParticleState::new(&particles),
-            true,
-        );
-        sim.evaluate().unwrap();
+        let sim = mirrored_gas_line(&particles, scheme);
         let set = &sim.set;
         let off = set.first_real;
         for i in 10..n - 10 {
