@@ -18,8 +18,9 @@
 //! slopes of a particle that is active or has an active neighbour, and of its
 //! neighbours, may be read (a ghost's are its source's); the pairs of two entries whose
 //! slopes are not read are skipped, every other pair is summed as before, in the same
-//! order: the slopes that are read have the same bits. The others are set to zero. In the far-field sphere the water ahead of the shock is
-//! at rest, and this pass, which visits every pair, had been about a third of the run.
+//! order: the slopes that are read have the same bits. The others are set to zero. In
+//! the far-field sphere the water ahead of the shock is at rest, and this pass, which
+//! visited every pair, had been about a third of the run.
 
 use super::InteractionSet;
 use crate::geometry::Geometry;
