@@ -1,25 +1,33 @@
 //! Uniform cell list in D dimensions.
 //!
-//! Cells have edge κ·h_max/2, so every neighbour of a particle lies within two cells of
-//! its own along each axis: a block of 5^D cells, (5/2)³ = 15.6 (κh_max)³ in 3D against
-//! 27 (κh_max)³ for 3^D cells of edge κ·h_max, about 40 % fewer candidates to test.
-//! Of that block a query visits only the cells within its reach (`for_each_in_block`),
-//! in 3D 2.5 times the volume of the reach sphere instead of 3.7.
+//! Cells have edge κ·h/2 for the median h of the set, so a particle of that h finds
+//! every neighbour within two cells of its own along each axis: a block of 5^D cells,
+//! (5/2)³ = 15.6 (κh)³ in 3D against 27 (κh)³ for 3^D cells of edge κ·h, about 40 %
+//! fewer candidates to test. The block extends `span` cells to each side, as many as
+//! the largest h needs (at most `MAX_SPAN`: beyond, the cells grow), and a query visits
+//! only its cells within its reach (`for_each_in_block`), in 3D 2.5 times the volume
+//! of the reach sphere instead of 3.7. A row's reach uses the largest h of the cells
+//! within `span` of it along the first axis (`row_h_max`), not the set's: where h grows
+//! at a free surface or a corner, the particles away from it test as many candidates
+//! as in a set of uniform h.
 //! Particles are binned with a stable counting sort, so the visiting order
 //! (cells in lexicographic order, then particle index) depends on the positions alone.
-//! The cells along the first axis are consecutive, so each row of 5 cells of a block is
+//! The cells along the first axis are consecutive, so each row of cells of a block is
 //! one contiguous run of the binned particles, whose positions and smoothing lengths
-//! are copied in that order to be read without indirection. Exact for any h. A row's
-//! reach uses the largest h of the cells within `span` of it along the first axis
-//! (`row_h_max`), not the set's: where h grows at a free surface, the particles away
-//! from it test as many candidates as in a set of uniform h. If the bounding box would
-//! need more than 8 cells per particle the cell edge grows, which keeps memory bounded
-//! for sparse sets.
+//! are copied in that order to be read without indirection. Exact for any h. If the
+//! bounding box would need more than 8 cells per particle the cell edge grows, which
+//! keeps memory bounded for sparse sets.
 
 use super::{within_pair_reach, NeighbourSearch};
 
-/// Cells per kernel reach κ·h_max: the block extends this many cells to each side.
+/// Cells per typical kernel reach κ·h (h the median): a particle of that h searches
+/// this many cells to each side.
 const CELLS_PER_REACH: f64 = 2.0;
+
+/// The most cells a search may extend to each side: where h varies much, the cells grow
+/// to κ·h_max / `MAX_SPAN`, which bounds the rows a query visits ((2·4 + 1)² in 3D).
+const MAX_SPAN: isize = 4;
+const MAX_WIDTH: usize = 2 * MAX_SPAN as usize + 1;
 
 #[derive(Clone, Debug)]
 pub struct CellList<const D: usize> {
@@ -42,6 +50,8 @@ pub struct CellList<const D: usize> {
     row_h_max: Vec<f64>,
     /// Scratch: one line of cells along the first axis.
     line: Vec<f64>,
+    /// Scratch: the smoothing lengths, for their median.
+    scratch: Vec<f64>,
     /// Absolute slack of the block's distance tests \[m\] (`for_each_in_block`).
     slack: f64,
 }
@@ -62,6 +72,7 @@ impl<const D: usize> Default for CellList<D> {
             fill: Vec::new(),
             row_h_max: Vec::new(),
             line: Vec::new(),
+            scratch: Vec::new(),
             slack: 0.0,
         }
     }
@@ -113,8 +124,9 @@ impl<const D: usize> CellList<D> {
         mut f: F,
     ) {
         let centre = self.coords(p);
-        let (span, width) = (self.span, 2 * self.span + 1);
-        let rows = (width as usize).pow(D as u32 - 1);
+        let span = self.span;
+        let width = (2 * span + 1) as usize;
+        debug_assert!(span <= MAX_SPAN);
         let e = self.cell_size;
         // The block's extent along the first axis, clipped to the grid.
         let lo = (centre[0] - span).max(0);
@@ -122,45 +134,93 @@ impl<const D: usize> CellList<D> {
         if lo > hi {
             return;
         }
-        for b in 0..rows {
-            let mut c = centre;
-            let mut rem = b;
-            // Offsets −span..=span per axis; the last axis varies slowest, so rows are
-            // visited in increasing linear index.
-            let mut d2 = 0.0;
-            for k in 1..D {
-                c[k] += (rem % width as usize) as isize - span;
-                rem /= width as usize;
-                // Distance from p to the row's cells along axis k.
-                let (face_lo, face_hi) = (self.origin[k] + c[k] as f64 * e, self.origin[k] + (c[k] + 1) as f64 * e);
-                let d = (face_lo - p[k]).max(p[k] - face_hi).max(0.0);
-                d2 += d * d;
+        // Per axis k ≥ 1 and offset o (cells −span + o from p's): the squared distance
+        // from p to that layer of cells, infinite where the layer is off the grid; and
+        // the stride of axis k in the cells' linear index.
+        let mut layer_d2 = [[0.0; MAX_WIDTH]; D];
+        let mut stride = [1usize; D];
+        for k in 1..D {
+            stride[k] = stride[k - 1] * self.dims[k - 1];
+            for (o, d2) in layer_d2[k][..width].iter_mut().enumerate() {
+                let c = centre[k] + o as isize - span;
+                *d2 = if c < 0 || c as usize >= self.dims[k] {
+                    f64::INFINITY
+                } else {
+                    let (face_lo, face_hi) = (self.origin[k] + c as f64 * e, self.origin[k] + (c + 1) as f64 * e);
+                    let d = (face_lo - p[k]).max(p[k] - face_hi).max(0.0);
+                    d * d
+                };
             }
-            // The row's cell nearest p's along the first axis: its `row_h_max` bounds h
-            // over every cell of the row within the block.
-            c[0] = centre[0].clamp(lo, hi);
-            let Some(near) = self.linear(&c) else {
-                continue;
-            };
-            // Slack for round-off between a particle's binning and the cell bounds below,
-            // so that a candidate on a cell face is never dropped.
-            let reach = radius(self.row_h_max[near]) + self.slack;
-            let r2 = reach * reach;
-            if d2 >= r2 {
-                continue;
-            }
-            // The cells along the first axis that reach within √(r² − d²) of p.
-            let half_width = (r2 - d2).sqrt();
-            let first_cell = floor_to_isize((p[0] - half_width - self.origin[0]) / e).max(lo);
-            let last_cell = floor_to_isize((p[0] + half_width - self.origin[0]) / e).min(hi);
-            if first_cell > last_cell {
-                continue;
-            }
-            // Cells along the first axis are consecutive.
-            let first = (near as isize + first_cell - c[0]) as usize;
-            let last = first + (last_cell - first_cell) as usize;
-            f(self.cell_start[first] as usize..self.cell_start[last + 1] as usize);
         }
+        // The row's cell nearest p's along the first axis: its `row_h_max` bounds h over
+        // every cell of the row within the block.
+        let near_0 = centre[0].clamp(lo, hi);
+        // Offsets of the row along axes 1.. (an odometer, axis 1 fastest), so that rows
+        // are visited in increasing linear index.
+        let mut offset = [0usize; D];
+        loop {
+            let mut d2 = 0.0;
+            let mut near = near_0 as usize;
+            for k in 1..D {
+                d2 += layer_d2[k][offset[k]];
+                near += (centre[k] + offset[k] as isize - span).max(0) as usize * stride[k];
+            }
+            // (An infinite d2 marks a row off the grid: skipped by the test below.)
+            if d2 < f64::INFINITY {
+                if let Some(run) = self.row_run(p, near, near_0, lo, hi, d2, &radius) {
+                    f(run);
+                }
+            }
+            let mut k = 1;
+            while k < D {
+                offset[k] += 1;
+                if offset[k] < width {
+                    break;
+                }
+                offset[k] = 0;
+                k += 1;
+            }
+            if k == D {
+                return;
+            }
+        }
+    }
+
+    /// The run of `sorted` of the row whose cell nearest p along the first axis is
+    /// `near` (first-axis coordinate `near_0`, the block spanning cells `lo..=hi` along
+    /// it), at squared distance `d2` from p across the other axes: its cells within
+    /// reach of p, `None` if there are none.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn row_run(
+        &self,
+        p: &[f64; D],
+        near: usize,
+        near_0: isize,
+        lo: isize,
+        hi: isize,
+        d2: f64,
+        radius: &impl Fn(f64) -> f64,
+    ) -> Option<std::ops::Range<usize>> {
+        let e = self.cell_size;
+        // Slack for round-off between a particle's binning and the cell bounds below, so
+        // that a candidate on a cell face is never dropped.
+        let reach = radius(self.row_h_max[near]) + self.slack;
+        let r2 = reach * reach;
+        if d2 >= r2 {
+            return None;
+        }
+        // The cells along the first axis that reach within √(r² − d²) of p.
+        let half_width = (r2 - d2).sqrt();
+        let first_cell = floor_to_isize((p[0] - half_width - self.origin[0]) / e).max(lo);
+        let last_cell = floor_to_isize((p[0] + half_width - self.origin[0]) / e).min(hi);
+        if first_cell > last_cell {
+            return None;
+        }
+        // Cells along the first axis are consecutive.
+        let first = (near as isize + first_cell - near_0) as usize;
+        let last = first + (last_cell - first_cell) as usize;
+        Some(self.cell_start[first] as usize..self.cell_start[last + 1] as usize)
     }
 
     /// `row_h_max` from the particles' cells: the largest h of each cell, then its
@@ -189,7 +249,8 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
         (self.cell_start.capacity() + self.sorted.capacity() + self.cell_of.capacity() + self.fill.capacity())
             * size_of::<u32>()
             + self.sorted_x.capacity() * size_of::<[f64; D]>()
-            + (self.sorted_h.capacity() + self.row_h_max.capacity() + self.line.capacity()) * size_of::<f64>()
+            + (self.sorted_h.capacity() + self.row_h_max.capacity() + self.line.capacity() + self.scratch.capacity())
+                * size_of::<f64>()
     }
 
     fn update(&mut self, x: &[[f64; D]], h: &[f64], support_factor: f64) {
@@ -201,10 +262,17 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
             lo = [0.0; D];
             hi = [0.0; D];
         }
-        // Slightly over reach/2, so that round-off in the cell coordinates cannot put a
-        // pair within reach three cells apart.
+        // Cells for the typical reach (the median h's), the span for the largest: a few
+        // particles with a large h (at a free surface, a corner) then lengthen the
+        // search of those near them only, not of every particle.
         let reach = (support_factor * h_max).max(f64::MIN_POSITIVE);
-        let mut size = reach / CELLS_PER_REACH * (1.0 + 1e-12);
+        self.scratch.clear();
+        self.scratch.extend_from_slice(h);
+        let h_median = if n == 0 { h_max } else { *self.scratch.select_nth_unstable_by(n / 2, f64::total_cmp).1 };
+        let typical = (support_factor * h_median).max(f64::MIN_POSITIVE);
+        // Slightly over the exact ratios, so that round-off in the cell coordinates
+        // cannot put a pair within reach a cell farther apart than the span.
+        let mut size = (typical / CELLS_PER_REACH).max(reach / MAX_SPAN as f64) * (1.0 + 1e-12);
         loop {
             let mut total = 1usize;
             for k in 0..D {
@@ -222,7 +290,8 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
         // far above that and far below a cell.
         let extent = (0..D).map(|k| lo[k].abs() + self.dims[k] as f64 * size).fold(0.0, f64::max);
         self.slack = 1e-9 * extent;
-        self.span = ((reach / size).ceil() as isize).max(1);
+        // (The margin of `size` stays: reach/size is below the integer span by 1e-12.)
+        self.span = (((reach / size) * (1.0 + 1e-13)).ceil() as isize).max(1);
         let cells: usize = self.dims.iter().product();
         self.cell_start.clear();
         self.cell_start.resize(cells + 1, 0);
@@ -266,9 +335,8 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
         );
     }
 
-    /// Every candidate is written to the next slot, which advances only if it is a
-    /// neighbour: no branch on the test (a quarter of the candidates pass, so it would
-    /// be mispredicted often).
+    /// Run by run of cells, the kept candidates of each found by a bit mask
+    /// (`collect_run`).
     fn collect_neighbours(&self, x: &[[f64; D]], h: &[f64], i: usize, before: Option<usize>, out: &mut [u32]) -> usize {
         let (hs, xi, hi) = (self.half_support, &x[i], h[i]);
         // Full lists: every j but i (j > i or j < i); half lists: j > i or j < `before`.
@@ -278,15 +346,8 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
             xi,
             |h_near| hs * (hi + h_near),
             |run| {
-                let candidates = self.sorted[run.clone()].iter();
-                for (&j, (xj, &hj)) in candidates.zip(self.sorted_x[run.clone()].iter().zip(&self.sorted_h[run])) {
-                    let within = within_pair_reach(xi, xj, hs * (hi + hj));
-                    let wanted = j as usize > after || (j as usize) < below;
-                    if let Some(slot) = out.get_mut(k) {
-                        *slot = j;
-                    }
-                    k += (within & wanted) as usize;
-                }
+                let candidates = (&self.sorted[run.clone()], &self.sorted_x[run.clone()], &self.sorted_h[run]);
+                k = collect_run(candidates, xi, hi, hs, after, below, out, k);
             },
         );
         k
@@ -305,6 +366,44 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
             },
         );
     }
+}
+
+/// The candidates of one run of cells that `collect_neighbours` keeps, written to
+/// `out` from slot `k` on (as many as it has room for); returns the next free slot.
+/// Candidates are tested in groups of up to 64 into a bit mask, and only the kept ones
+/// are written: a loop that wrote every candidate and advanced on the test was twice as
+/// slow on the 3D benchmark lattice (a store per candidate, to a moving slot), and a
+/// branch on the test is mispredicted often (a quarter of the candidates pass).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn collect_run<const D: usize>(
+    candidates: (&[u32], &[[f64; D]], &[f64]),
+    xi: &[f64; D],
+    hi: f64,
+    half_support: f64,
+    after: usize,
+    below: usize,
+    out: &mut [u32],
+    mut k: usize,
+) -> usize {
+    let (ids, xs, hs) = candidates;
+    for ((ids, xs), hs) in ids.chunks(64).zip(xs.chunks(64)).zip(hs.chunks(64)) {
+        let mut kept = 0u64;
+        for (t, (&j, (xj, &hj))) in ids.iter().zip(xs.iter().zip(hs)).enumerate() {
+            let within = within_pair_reach(xi, xj, half_support * (hi + hj));
+            let wanted = j as usize > after || (j as usize) < below;
+            kept |= ((within & wanted) as u64) << t;
+        }
+        while kept != 0 {
+            let t = kept.trailing_zeros() as usize;
+            kept &= kept - 1;
+            if let Some(slot) = out.get_mut(k) {
+                *slot = ids[t];
+            }
+            k += 1;
+        }
+    }
+    k
 }
 
 /// ⌊x⌋ as an integer, the same as `x.floor() as isize` for every x (NaN gives 0, the

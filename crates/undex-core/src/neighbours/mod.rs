@@ -8,7 +8,7 @@
 //! Implementations:
 //! * `SortedSweep` (1D): exact for any distribution of h, O(neighbours) per query, on
 //!   particles sorted by position; used by every 1D run.
-//! * `CellList` (any D): uniform cells of size κ·max(h); exact for any h, efficient when
+//! * `CellList` (any D): uniform cells of size κ·h/2 (median h); exact for any h, efficient when
 //!   h varies little; used in 2D and 3D.
 //! * `BruteForce`: O(N) per query, kept as the test oracle.
 //!
@@ -133,8 +133,17 @@ mod tests {
         (x, h)
     }
 
-    fn check_equal_to_brute_force<const D: usize, S: NeighbourSearch<D>>(mut s: S, n: usize, h_spread: f64) {
-        let (mut x, h) = cloud::<D>(n, 7 + D as u64, h_spread);
+    fn check_equal_to_brute_force<const D: usize, S: NeighbourSearch<D>>(s: S, n: usize, h_spread: f64) {
+        let (x, h) = cloud::<D>(n, 7 + D as u64, h_spread);
+        check_cloud_against_brute_force(s, x, h);
+    }
+
+    fn check_cloud_against_brute_force<const D: usize, S: NeighbourSearch<D>>(
+        mut s: S,
+        mut x: Vec<[f64; D]>,
+        h: Vec<f64>,
+    ) {
+        let n = x.len();
         if D == 1 {
             // The 1D sweep works on sorted positions (the engine keeps them sorted).
             x.sort_by(|a, b| a[0].partial_cmp(&b[0]).unwrap());
@@ -146,10 +155,14 @@ mod tests {
         assert_eq!(collect(&s, &x, &h), expected);
         // The lists the pair loops read hold the same sets; the half lists (entries
         // before `before` taken as ghosts) the later neighbours and those ghosts.
+        // The lists hold them in the search's visiting order (the order of every sum).
         let mut lists = NeighbourLists::default();
         lists.build(&s, &x, &h, 0, x.len(), false);
         for (i, want) in expected.iter().enumerate() {
+            let mut visited = Vec::new();
+            s.for_each_neighbour(&x, &h, i, |j| visited.push(j));
             let mut v: Vec<usize> = lists.of(i).iter().map(|&j| j as usize).collect();
+            assert_eq!(v, visited);
             v.sort_unstable();
             assert_eq!(&v, want);
         }
@@ -193,6 +206,27 @@ mod tests {
         check_equal_to_brute_force::<2, _>(CellList::<2>::default(), 2000, 4.0);
         check_equal_to_brute_force::<3, _>(CellList::<3>::default(), 3000, 4.0);
         check_equal_to_brute_force::<3, _>(CellList::<3>::default(), 3000, 1.0);
+    }
+
+    /// A few particles with a much larger h than the rest (a free surface's corners,
+    /// or a sparse far region): the cells follow the median h, the blocks the largest
+    /// (1 in 50 at 3×, a span of 6 capped at `MAX_SPAN`; 1 in 200 at 20×, cells grown).
+    /// Oracle: brute force. Measure: identical neighbour sets, lists in visiting order,
+    /// point queries. Tolerance: none (exact).
+    #[test]
+    fn cell_list_equals_brute_force_with_a_few_large_smoothing_lengths() {
+        for (every, factor) in [(50, 3.0), (200, 20.0)] {
+            let (x, mut h) = cloud::<3>(3000, 11, 1.2);
+            for hi in h.iter_mut().step_by(every) {
+                *hi *= factor;
+            }
+            check_cloud_against_brute_force(CellList::<3>::default(), x, h);
+            let (x, mut h) = cloud::<2>(2000, 12, 1.2);
+            for hi in h.iter_mut().step_by(every) {
+                *hi *= factor;
+            }
+            check_cloud_against_brute_force(CellList::<2>::default(), x, h);
+        }
     }
 
     /// Lists kept with a Verlet skin. Oracle: brute force at the new positions.
