@@ -44,7 +44,7 @@ use crate::engine::{chunk, pairwise, Formulation, SchemeConfig};
 use crate::geometry::{Geometry, PairGradients};
 use crate::neighbours::NeighbourLists;
 use crate::particles::Rates;
-use crate::vector::{dot, sub};
+use crate::vector::{dot, norm2, sub};
 use crate::viscosity::{RiemannSolver, Side};
 use rayon::prelude::*;
 
@@ -526,21 +526,32 @@ fn compute_in_blocks<const D: usize, G: Geometry<D>>(
                 // a's sums in a local, so that they stay in registers (the writes to
                 // its partners could alias them); the order of the additions is the same.
                 let mut sums = out[a - first];
-                for &b in lists.of(a) {
-                    let b = b as usize;
-                    let inside = b >= first && b < end;
-                    if (inside && b < a) || skip(a, b) {
-                        continue; // (visited from b)
+                let (x_a, h_a) = (&set.x[a], set.h[a]);
+                for group in lists.of(a).chunks(64) {
+                    // The pairs to evaluate, as a bit mask first: within the support (the
+                    // test `pair_gradients` makes), not visited from b, not both at rest.
+                    // Branches on these tests, taken in no pattern, were mispredicted.
+                    let mut todo = 0u64;
+                    for (t, &b) in group.iter().enumerate() {
+                        let b = b as usize;
+                        let inside = b >= first && b < end;
+                        let support = geometry.support_radius(0.5 * (h_a + set.h[b]));
+                        let near = norm2(&sub(x_a, &set.x[b])) < support * support;
+                        todo |= ((near & !(inside && b < a) & !skip(a, b)) as u64) << t;
                     }
-                    let Some(s) = shared(geometry, scheme, set, a, b) else {
-                        continue;
-                    };
-                    add(&mut sums, &side(geometry, scheme, set, a, b, &s), s.step_speed);
-                    pairs += 1;
-                    if inside {
-                        let seen_from_b = SharedPair { g: swapped(&s.g), ..s };
-                        add(&mut out[b - first], &side(geometry, scheme, set, b, a, &seen_from_b), s.step_speed);
+                    while todo != 0 {
+                        let b = group[todo.trailing_zeros() as usize] as usize;
+                        todo &= todo - 1;
+                        let Some(s) = shared(geometry, scheme, set, a, b) else {
+                            continue;
+                        };
+                        add(&mut sums, &side(geometry, scheme, set, a, b, &s), s.step_speed);
                         pairs += 1;
+                        if b >= first && b < end {
+                            let seen_from_b = SharedPair { g: swapped(&s.g), ..s };
+                            add(&mut out[b - first], &side(geometry, scheme, set, b, a, &seen_from_b), s.step_speed);
+                            pairs += 1;
+                        }
                     }
                 }
                 out[a - first] = sums;
