@@ -223,6 +223,23 @@ impl<const D: usize> CellList<D> {
         Some(self.cell_start[first] as usize..self.cell_start[last + 1] as usize)
     }
 
+    /// `collect_neighbours` of the particle at `xi` with smoothing length `hi`, keeping
+    /// the candidates j for which `wanted(j)`.
+    #[inline(always)]
+    fn collect_wanted(&self, xi: &[f64; D], hi: f64, wanted: impl Fn(u32) -> bool, out: &mut [u32]) -> usize {
+        let hs = self.half_support;
+        let mut k = 0;
+        self.for_each_row_in_block(
+            xi,
+            |h_near| hs * (hi + h_near),
+            |run| {
+                let candidates = (&self.sorted[run.clone()], &self.sorted_x[run.clone()], &self.sorted_h[run]);
+                k = collect_run(candidates, xi, hi, hs, &wanted, out, k);
+            },
+        );
+        k
+    }
+
     /// `row_h_max` from the particles' cells: the largest h of each cell, then its
     /// maximum over the `span` cells to each side along the first axis.
     fn fill_row_h_max(&mut self, h: &[f64]) {
@@ -338,19 +355,12 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
     /// Run by run of cells, the kept candidates of each found by a bit mask
     /// (`collect_run`).
     fn collect_neighbours(&self, x: &[[f64; D]], h: &[f64], i: usize, before: Option<usize>, out: &mut [u32]) -> usize {
-        let (hs, xi, hi) = (self.half_support, &x[i], h[i]);
-        // Full lists: every j but i (j > i or j < i); half lists: j > i or j < `before`.
-        let (after, below) = (i, before.unwrap_or(i));
-        let mut k = 0;
-        self.for_each_row_in_block(
-            xi,
-            |h_near| hs * (hi + h_near),
-            |run| {
-                let candidates = (&self.sorted[run.clone()], &self.sorted_x[run.clone()], &self.sorted_h[run]);
-                k = collect_run(candidates, xi, hi, hs, after, below, out, k);
-            },
-        );
-        k
+        let (xi, hi, me) = (&x[i], h[i], i as u32);
+        // Full lists: every j but i; half lists: j > i or j < `before`.
+        match before {
+            None => self.collect_wanted(xi, hi, |j| j != me, out),
+            Some(b) => self.collect_wanted(xi, hi, |j| j > me || j < b as u32, out),
+        }
     }
 
     fn for_each_covering<F: FnMut(usize)>(&self, x: &[[f64; D]], h: &[f64], p: &[f64; D], mut f: F) {
@@ -368,7 +378,8 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
     }
 }
 
-/// The candidates of one run of cells that `collect_neighbours` keeps, written to
+/// The candidates of one run of cells within reach of the particle at `xi` (smoothing
+/// length `hi`) and `wanted`, i.e. those `collect_neighbours` keeps, written to
 /// `out` from slot `k` on (as many as it has room for); returns the next free slot.
 /// Candidates are tested in groups of up to 64 into a bit mask, and only the kept ones
 /// are written: a loop that wrote every candidate and advanced on the test was twice as
@@ -381,8 +392,7 @@ fn collect_run<const D: usize>(
     xi: &[f64; D],
     hi: f64,
     half_support: f64,
-    after: usize,
-    below: usize,
+    wanted: &impl Fn(u32) -> bool,
     out: &mut [u32],
     mut k: usize,
 ) -> usize {
@@ -391,8 +401,7 @@ fn collect_run<const D: usize>(
         let mut kept = 0u64;
         for (t, (&j, (xj, &hj))) in ids.iter().zip(xs.iter().zip(hs)).enumerate() {
             let within = within_pair_reach(xi, xj, half_support * (hi + hj));
-            let wanted = j as usize > after || (j as usize) < below;
-            kept |= ((within & wanted) as u64) << t;
+            kept |= ((within & wanted(j)) as u64) << t;
         }
         while kept != 0 {
             let t = kept.trailing_zeros() as usize;
