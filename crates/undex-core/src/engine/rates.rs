@@ -528,9 +528,10 @@ fn compute_in_blocks<const D: usize, G: Geometry<D>>(
                 let mut sums = out[a - first];
                 let (x_a, h_a) = (&set.x[a], set.h[a]);
                 for group in lists.of(a).chunks(64) {
-                    // The pairs to evaluate, as a bit mask first: within the support (the
-                    // test `pair_gradients` makes), not visited from b, not both at rest.
-                    // Branches on these tests, taken in no pattern, were mispredicted.
+                    // The pairs to evaluate, as a bit mask first: within the support
+                    // (the test `pair_gradients` makes, and makes again), not visited
+                    // from b, not both at rest. Branches on these tests, taken in no
+                    // pattern, were mispredicted.
                     let mut todo = 0u64;
                     for (t, &b) in group.iter().enumerate() {
                         let b = b as usize;

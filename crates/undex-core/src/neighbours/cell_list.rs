@@ -307,7 +307,9 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
         // far above that and far below a cell.
         let extent = (0..D).map(|k| lo[k].abs() + self.dims[k] as f64 * size).fold(0.0, f64::max);
         self.slack = 1e-9 * extent;
-        // (The margin of `size` stays: reach/size is below the integer span by 1e-12.)
+        // span·size ≥ reach·(1 + 1e-13) whatever the ratio, a margin for round-off; where
+        // size came from reach (uniform h, or the cap), reach/size = span/(1 + 1e-12)
+        // and the margin does not round it up to span + 1.
         self.span = (((reach / size) * (1.0 + 1e-13)).ceil() as isize).max(1);
         let cells: usize = self.dims.iter().product();
         self.cell_start.clear();
@@ -386,7 +388,6 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
 /// slow on the 3D benchmark lattice (a store per candidate, to a moving slot), and a
 /// branch on the test is mispredicted often (a quarter of the candidates pass).
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 fn collect_run<const D: usize>(
     candidates: (&[u32], &[[f64; D]], &[f64]),
     xi: &[f64; D],
